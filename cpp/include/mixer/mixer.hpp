@@ -1,0 +1,4 @@
+// Umbrella header of the header-only mixer library: includes only.
+#pragma once
+
+#include "mixer/allocation.hpp"

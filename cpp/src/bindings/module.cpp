@@ -1,0 +1,11 @@
+// Entry point of the private extension module mixer_py._core.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bind_allocation(py::module_& m);
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "C++ core of mixer_py (header-only library in cpp/include/mixer)";
+  bind_allocation(m);
+}

@@ -1,0 +1,236 @@
+"""Reading airframe files: the native TOML format (docs/airframe-format.md).
+
+`load_airframe` is the one entry point for every format: a PX4 legacy geometry file is
+recognised by its own keys and handed to `px4_geometry`.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .airframe import STANDARD_GRAVITY, Airframe, Body, Rotor
+from .errors import AirframeError
+from .rotor_geometry import rotor_axis, rotor_position
+from .toml_fields import TableReader
+
+DEFAULT_AIR_DENSITY = 1.225  # kg/m^3, ISA sea level
+SAME_POSITION_TOLERANCE = 1e-6  # m: closer rotors are taken as one position
+
+PAPER_FORM_KEYS = ("chi", "l", "gamma_x", "gamma_y", "z")
+CARTESIAN_FORM_KEYS = ("position", "axis")
+PROPULSION_NUMBERS = (
+    "k_f", "k_tau", "C_T", "C_P", "air_density", "radius",
+    "omega_min", "omega_max", "J_TP", "motor_time_constant",
+)  # fmt: skip
+EXCLUSIVE = {"k_f": "C_T", "C_T": "k_f", "k_tau": "C_P", "C_P": "k_tau"}
+
+# A propulsion value and the reader (section) it came from, for error messages.
+Sourced = tuple[Any, TableReader]
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML document, or an AirframeError naming the file."""
+    try:
+        text = Path(path).read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise AirframeError(path, "no such file") from None
+    except IsADirectoryError:
+        raise AirframeError(path, "is a directory, not an airframe file") from None
+    except UnicodeDecodeError:
+        raise AirframeError(path, "not UTF-8 text, so not an airframe file") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise AirframeError(path, f"not valid TOML: {exc}") from None
+
+
+def load_airframe(path: str | Path) -> Airframe:
+    """Read any supported airframe file into the internal representation."""
+    from . import px4_geometry  # local: px4_geometry itself uses this module's helpers
+
+    doc = read_toml(path)
+    if px4_geometry.is_px4_geometry(doc):
+        return px4_geometry.airframe_from_px4_geometry(doc, path)
+    return airframe_from_native(doc, path)
+
+
+def airframe_from_native(doc: dict[str, Any], path: str | Path) -> Airframe:
+    top = TableReader(doc, str(path))
+    name = top.string("name", Path(path).stem)
+    description = top.string("description", "")
+    source = top.string("source", "")
+    body = read_body(TableReader(top.table("body"), str(path), "body"))
+    defaults = read_propulsion(TableReader(top.table("propulsion", {}), str(path), "propulsion"))
+    raw_rotors = top.value("rotors", None)
+    top.finish()
+    if not isinstance(raw_rotors, list) or not raw_rotors:
+        raise AirframeError(path, "an airframe needs at least one [[rotors]] entry", key="rotors")
+    rotors = []
+    for index, raw in enumerate(raw_rotors, start=1):
+        if not isinstance(raw, dict):
+            raise AirframeError(path, "must be a table", key="rotors", rotor_index=index)
+        rotors.append(read_rotor(raw, str(path), index, defaults))
+    check_rotor_set(rotors, str(path))
+    return Airframe(
+        name=name,
+        rotors=tuple(rotors),
+        body=body,
+        description=description,
+        source=source,
+        source_file=str(path),
+        source_format="native",
+    )
+
+
+def read_body(reader: TableReader) -> Body:
+    mass = reader.number("mass", positive=True)
+    diagonal = [reader.number(k, positive=True) for k in ("Ixx", "Iyy", "Izz")]
+    ixy, ixz, iyz = (reader.number(k, 0.0) for k in ("Ixy", "Ixz", "Iyz"))
+    gravity = reader.number("gravity", STANDARD_GRAVITY, positive=True)
+    reader.finish()
+    inertia = np.array(
+        [[diagonal[0], ixy, ixz], [ixy, diagonal[1], iyz], [ixz, iyz, diagonal[2]]]
+    )
+    if np.linalg.eigvalsh(inertia).min() <= 0.0:
+        raise reader.error("Ixy", "the inertia matrix is not positive definite")
+    return Body(mass=mass, inertia=inertia, gravity=gravity)
+
+
+def read_propulsion(
+    reader: TableReader, inherited: dict[str, Sourced] | None = None
+) -> dict[str, Sourced]:
+    """Propulsion values set in this table, layered over the inherited defaults."""
+    values = dict(inherited or {})
+    for key in PROPULSION_NUMBERS:
+        if not reader.has(key):
+            continue
+        if key in EXCLUSIVE and reader.has(EXCLUSIVE[key]):
+            raise reader.error(key, f"give {key} or {EXCLUSIVE[key]}, not both")
+        non_negative = key in ("J_TP", "motor_time_constant")
+        positive = key in ("k_f", "C_T", "air_density", "radius", "omega_max")
+        free_sign = key == "omega_min"
+        values[key] = (
+            reader.number(key, positive=positive, non_negative=non_negative and not free_sign),
+            reader,
+        )
+        values.pop(EXCLUSIVE.get(key, ""), None)
+    for key in ("k_tau", "C_P"):
+        if key in values and values[key][0] < 0.0:
+            raise values[key][1].error(key, f"must not be negative, got {values[key][0]:g}")
+    if reader.has("reversible"):
+        values["reversible"] = (reader.boolean("reversible"), reader)
+    return values
+
+
+def _propulsion_value(values: dict[str, Sourced], key: str, default: Any = None) -> Any:
+    return values[key][0] if key in values else default
+
+
+def resolve_propulsion(values: dict[str, Sourced], rotor: TableReader) -> dict[str, Any]:
+    """k_f, k_tau (eqs. 18, 20 when given as coefficients) and the speed limits."""
+    rho = _propulsion_value(values, "air_density", DEFAULT_AIR_DENSITY)
+    out: dict[str, Any] = {}
+    for factor, coefficient, power in (("k_f", "C_T", 4), ("k_tau", "C_P", 5)):
+        if factor in values:
+            out[factor] = values[factor][0]
+        elif coefficient in values:
+            radius = _propulsion_value(values, "radius")
+            if radius is None:
+                raise values[coefficient][1].error("radius", f"{coefficient} needs the radius")
+            # eqs. 18/20 with A = pi r^2: k = C * rho * pi * r^4 (thrust), r^5 (torque)
+            out[factor] = values[coefficient][0] * rho * math.pi * radius**power
+        else:
+            raise rotor.error(factor, f"missing required key (give {factor} or {coefficient})")
+    reversible = bool(_propulsion_value(values, "reversible", False))
+    if "omega_max" not in values:
+        raise rotor.error("omega_max", "missing required key")
+    omega_max = values["omega_max"][0]
+    omega_min = _propulsion_value(values, "omega_min", -omega_max if reversible else 0.0)
+    where = values["omega_min"][1] if "omega_min" in values else rotor
+    if not reversible and omega_min < 0.0:
+        raise where.error("omega_min", f"must not be negative unless reversible, got {omega_min}")
+    if omega_min >= omega_max:
+        raise where.error(
+            "omega_min", f"must be below omega_max ({omega_min:g} >= {omega_max:g} rad/s)"
+        )
+    out.update(
+        omega_min=omega_min,
+        omega_max=omega_max,
+        J_TP=_propulsion_value(values, "J_TP", 0.0),
+        motor_time_constant=_propulsion_value(values, "motor_time_constant", 0.0),
+        reversible=reversible,
+    )
+    return out
+
+
+def read_rotor(
+    raw: dict[str, Any], path: str, index: int, defaults: dict[str, Sourced]
+) -> Rotor:
+    name_value = raw.get("name", f"rotor{index}")
+    reader = TableReader(raw, path, rotor_index=index)
+    name = reader.string("name", f"rotor{index}")
+    reader.rotor_name = name if isinstance(name_value, str) else None
+    spin_text = reader.string("spin", choices=("CW", "CCW"))
+    paper = [k for k in PAPER_FORM_KEYS if k in raw]
+    cartesian = [k for k in CARTESIAN_FORM_KEYS if k in raw]
+    if paper and cartesian:
+        raise reader.error(
+            cartesian[0],
+            f"mixes the Cartesian form ({', '.join(cartesian)}) with the paper's "
+            f"parameters ({', '.join(paper)}); use one form",
+        )
+    if cartesian:
+        position = reader.vector3("position")
+        axis = reader.vector3("axis", [0.0, 0.0, 1.0])
+        norm = float(np.linalg.norm(axis))
+        if norm < 1e-9:
+            raise reader.error("axis", "has zero length")
+        axis = axis / norm
+    else:
+        chi = math.radians(reader.number("chi"))
+        arm = reader.number("l", non_negative=True)
+        gamma_x = math.radians(reader.number("gamma_x", 0.0))
+        gamma_y = math.radians(reader.number("gamma_y", 0.0))
+        position = rotor_position(chi, arm, reader.number("z", 0.0))
+        axis = rotor_axis(chi, gamma_x, gamma_y)
+    values = read_propulsion(reader, defaults)
+    reader.finish(also_allowed=("reversible",))
+    propulsion = resolve_propulsion(values, reader)
+    return Rotor(
+        name=name,
+        position=position,
+        axis=axis,
+        spin=1 if spin_text == "CW" else -1,
+        **propulsion,
+    )
+
+
+def check_rotor_set(rotors: list[Rotor], path: str) -> None:
+    """Rotor names unique, no two rotors at one position."""
+    seen: dict[str, int] = {}
+    for index, rotor in enumerate(rotors, start=1):
+        if rotor.name in seen:
+            raise AirframeError(
+                path,
+                f"duplicate rotor name (rotor {seen[rotor.name]} has it too)",
+                key="name",
+                rotor_index=index,
+                rotor_name=rotor.name,
+            )
+        seen[rotor.name] = index
+    for i, a in enumerate(rotors):
+        for j in range(i):
+            if np.linalg.norm(a.position - rotors[j].position) < SAME_POSITION_TOLERANCE:
+                raise AirframeError(
+                    path,
+                    f"at the same position as rotor {j + 1} ({rotors[j].name!r}): "
+                    f"{np.round(a.position, 6).tolist()} m",
+                    key="position",
+                    rotor_index=i + 1,
+                    rotor_name=a.name,
+                )
