@@ -2,3 +2,4 @@
 #pragma once
 
 #include "mixer/allocation.hpp"
+#include "mixer/tables.hpp"
