@@ -2,6 +2,7 @@
 # Sets up a fresh Debian machine for mixer_py: Eigen from Debian, the pinned Python
 # tools, then the package itself (its C++ extension is compiled here).
 set -euo pipefail
+export PIP_ROOT_USER_ACTION=ignore
 cd "$(dirname "$0")/.."
 
 if [ ! -f /usr/share/eigen3/cmake/Eigen3Config.cmake ]; then
@@ -12,4 +13,4 @@ if [ ! -f /usr/share/eigen3/cmake/Eigen3Config.cmake ]; then
 fi
 
 python3 -m pip install -q --disable-pip-version-check -r requirements-dev.txt
-python3 -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps .
+python3 -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
