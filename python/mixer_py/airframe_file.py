@@ -93,9 +93,7 @@ def read_body(reader: TableReader) -> Body:
     ixy, ixz, iyz = (reader.number(k, 0.0) for k in ("Ixy", "Ixz", "Iyz"))
     gravity = reader.number("gravity", STANDARD_GRAVITY, positive=True)
     reader.finish()
-    inertia = np.array(
-        [[diagonal[0], ixy, ixz], [ixy, diagonal[1], iyz], [ixz, iyz, diagonal[2]]]
-    )
+    inertia = np.array([[diagonal[0], ixy, ixz], [ixy, diagonal[1], iyz], [ixz, iyz, diagonal[2]]])
     if np.linalg.eigvalsh(inertia).min() <= 0.0:
         raise reader.error("Ixy", "the inertia matrix is not positive definite")
     return Body(mass=mass, inertia=inertia, gravity=gravity)
@@ -168,9 +166,7 @@ def resolve_propulsion(values: dict[str, Sourced], rotor: TableReader) -> dict[s
     return out
 
 
-def read_rotor(
-    raw: dict[str, Any], path: str, index: int, defaults: dict[str, Sourced]
-) -> Rotor:
+def read_rotor(raw: dict[str, Any], path: str, index: int, defaults: dict[str, Sourced]) -> Rotor:
     name_value = raw.get("name", f"rotor{index}")
     reader = TableReader(raw, path, rotor_index=index)
     name = reader.string("name", f"rotor{index}")

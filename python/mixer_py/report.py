@@ -57,7 +57,10 @@ def _matrix_text(report: dict[str, Any]) -> list[str]:
     names = report["rotor_names"]
     width = max(11, *(len(n) + 1 for n in names))
     lines = ["  " + " " * 7 + "".join(f"{n:>{width}}" for n in names)]
-    for axis, row in zip(report["wrench_axes"], report["allocation_matrix"], strict=True):
+    matrix = np.array(report["allocation_matrix"])
+    # round-off of cos(90 deg) and the like prints as 0, not as 1e-22
+    matrix[np.abs(matrix) < 1e-12 * np.abs(matrix).max()] = 0.0
+    for axis, row in zip(report["wrench_axes"], matrix, strict=True):
         lines.append(f"  {axis:<7}" + "".join(f"{v:>{width}.4g}" for v in row))
     return lines
 
@@ -83,9 +86,7 @@ def info_text(report: dict[str, Any]) -> str:
     else:
         lines.append(f"  hover: {hover['reason']}")
     twr = report["thrust_to_weight"]
-    lines.append(
-        "  thrust-to-weight: " + ("n/a (no mass)" if twr is None else f"{twr:.3f}")
-    )
+    lines.append("  thrust-to-weight: " + ("n/a (no mass)" if twr is None else f"{twr:.3f}"))
     if report["mass"] is not None:
         lines.append(f"  mass: {report['mass']:g} kg")
     return "\n".join(lines)
