@@ -88,3 +88,15 @@ def test_help_on_every_command(command):
     assert "usage: mixer-py" in result.stdout
     if command:
         assert "AIRFRAME" in result.stdout and "--json" in result.stdout
+
+
+def test_console_script_is_installed():
+    import sysconfig
+    from pathlib import Path
+
+    script = Path(sysconfig.get_path("scripts")) / "mixer-py"
+    assert script.exists(), "pip install should create the mixer-py console script"
+    result = subprocess.run([str(script), "info", str(AIRFRAMES / "quad_x.toml"), "--json"],
+                            capture_output=True, text=True, check=False)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert json.loads(result.stdout)["rotor_count"] == 4
