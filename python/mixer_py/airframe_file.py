@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -68,17 +69,12 @@ def airframe_from_native(doc: dict[str, Any], path: str | Path) -> Airframe:
     defaults = read_propulsion(TableReader(top.table("propulsion", {}), str(path), "propulsion"))
     raw_rotors = top.value("rotors", None)
     top.finish()
-    if not isinstance(raw_rotors, list) or not raw_rotors:
-        raise AirframeError(path, "an airframe needs at least one [[rotors]] entry", key="rotors")
-    rotors = []
-    for index, raw in enumerate(raw_rotors, start=1):
-        if not isinstance(raw, dict):
-            raise AirframeError(path, "must be a table", key="rotors", rotor_index=index)
-        rotors.append(read_rotor(raw, str(path), index, defaults))
-    check_rotor_set(rotors, str(path))
+    rotors = read_rotor_list(
+        raw_rotors, str(path), lambda raw, index: read_rotor(raw, str(path), index, defaults)
+    )
     return Airframe(
         name=name,
-        rotors=tuple(rotors),
+        rotors=rotors,
         body=body,
         description=description,
         source=source,
@@ -167,10 +163,9 @@ def resolve_propulsion(values: dict[str, Sourced], rotor: TableReader) -> dict[s
 
 
 def read_rotor(raw: dict[str, Any], path: str, index: int, defaults: dict[str, Sourced]) -> Rotor:
-    name_value = raw.get("name", f"rotor{index}")
     reader = TableReader(raw, path, rotor_index=index)
     name = reader.string("name", f"rotor{index}")
-    reader.rotor_name = name if isinstance(name_value, str) else None
+    reader.rotor_name = name
     spin_text = reader.string("spin", choices=("CW", "CCW"))
     paper = [k for k in PAPER_FORM_KEYS if k in raw]
     cartesian = [k for k in CARTESIAN_FORM_KEYS if k in raw]
@@ -204,6 +199,21 @@ def read_rotor(raw: dict[str, Any], path: str, index: int, defaults: dict[str, S
         spin=1 if spin_text == "CW" else -1,
         **propulsion,
     )
+
+
+def read_rotor_list(
+    raw_rotors: Any, path: str, read_one: Callable[[dict[str, Any], int], Rotor]
+) -> tuple[Rotor, ...]:
+    """The [[rotors]] array, each entry read by read_one(raw, 1-based index), then checked."""
+    if not isinstance(raw_rotors, list) or not raw_rotors:
+        raise AirframeError(path, "an airframe needs at least one [[rotors]] entry", key="rotors")
+    rotors = []
+    for index, raw in enumerate(raw_rotors, start=1):
+        if not isinstance(raw, dict):
+            raise AirframeError(path, "must be a table", key="rotors", rotor_index=index)
+        rotors.append(read_one(raw, index))
+    check_rotor_set(rotors, path)
+    return tuple(rotors)
 
 
 def check_rotor_set(rotors: list[Rotor], path: str) -> None:

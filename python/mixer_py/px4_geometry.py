@@ -19,8 +19,7 @@ from typing import Any
 import numpy as np
 
 from .airframe import Airframe, Rotor
-from .airframe_file import check_rotor_set
-from .errors import AirframeError
+from .airframe_file import read_rotor_list
 from .toml_fields import TableReader
 
 FRD_TO_FLU = np.diag([1.0, -1.0, -1.0])
@@ -49,17 +48,14 @@ def airframe_from_px4_geometry(doc: dict[str, Any], path: str | Path) -> Airfram
     default.finish(also_allowed=ROTOR_KEYS)
     raw_rotors = top.value("rotors", None)
     top.finish()
-    if not isinstance(raw_rotors, list) or not raw_rotors:
-        raise AirframeError(path, "an airframe needs at least one [[rotors]] entry", key="rotors")
-    rotors = []
-    for index, raw in enumerate(raw_rotors, start=1):
-        if not isinstance(raw, dict):
-            raise AirframeError(path, "must be a table", key="rotors", rotor_index=index)
-        rotors.append(_read_rotor({**default_values, **raw}, str(path), index))
-    check_rotor_set(rotors, str(path))
+    rotors = read_rotor_list(
+        raw_rotors,
+        str(path),
+        lambda raw, index: _read_rotor({**default_values, **raw}, str(path), index),
+    )
     return Airframe(
         name=name,
-        rotors=tuple(rotors),
+        rotors=rotors,
         body=None,
         description=description,
         source=f"PX4 legacy geometry file (key {key!r})" if key else "PX4 legacy geometry file",
