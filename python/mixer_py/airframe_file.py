@@ -34,16 +34,19 @@ EXCLUSIVE = {"k_f": "C_T", "C_T": "k_f", "k_tau": "C_P", "C_P": "k_tau"}
 Sourced = tuple[Any, TableReader]
 
 
-def read_toml(path: str | Path) -> dict[str, Any]:
-    """The parsed TOML document, or an AirframeError naming the file."""
+def read_text(path: str | Path) -> str:
+    """The file's text, or an AirframeError naming the file."""
     try:
-        text = Path(path).read_bytes().decode("utf-8")
+        return Path(path).read_bytes().decode("utf-8")
     except FileNotFoundError:
         raise AirframeError(path, "no such file") from None
     except IsADirectoryError:
         raise AirframeError(path, "is a directory, not an airframe file") from None
     except UnicodeDecodeError:
         raise AirframeError(path, "not UTF-8 text, so not an airframe file") from None
+
+
+def parse_toml(path: str | Path, text: str) -> dict[str, Any]:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -51,10 +54,15 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 
 def load_airframe(path: str | Path) -> Airframe:
-    """Read any supported airframe file into the internal representation."""
-    from . import px4_geometry  # local: px4_geometry itself uses this module's helpers
+    """Read any supported airframe file into the internal representation: the native
+    TOML format, a PX4 legacy geometry file, or PX4 control-allocator parameters."""
+    # local imports: these modules use this module's helpers
+    from . import px4_geometry, px4_params
 
-    doc = read_toml(path)
+    text = read_text(path)
+    if px4_params.looks_like_px4_params(path, text):
+        return px4_params.airframe_from_px4_params(px4_params.read_px4_params(path, text), path)
+    doc = parse_toml(path, text)
     if px4_geometry.is_px4_geometry(doc):
         return px4_geometry.airframe_from_px4_geometry(doc, path)
     return airframe_from_native(doc, path)

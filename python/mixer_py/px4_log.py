@@ -1,0 +1,130 @@
+"""Logged PX4 mixer inputs and outputs, paired cycle by cycle, from CSV or ULog.
+
+Two PX4 mixing paths are read (shared/reference/ulog/README.md describes the data):
+- "control-allocator" (v1.13+): vehicle_torque_setpoint and vehicle_thrust_setpoint in,
+  actuator_motors out, paired on equal timestamp_sample (exact);
+- "legacy" (MultirotorMixer, up to v1.13): actuator_controls_0 in, actuator_outputs out
+  (PWM), each output paired with the latest control at or before it (approximate: PX4IO
+  mixes on its own chip, so the true input is +-1 cycle).
+Commands are PX4's own, front-right-down and normalized: [torque x, y, z, thrust x, y, z]
+with thrust z negative up; the legacy thrust in [0, 1] is stored as thrust z = -thrust.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import AirframeError
+
+Flavour = Literal["control-allocator", "legacy"]
+COMMAND_COLUMNS = ("torque_x", "torque_y", "torque_z", "thrust_x", "thrust_y", "thrust_z")
+VTOL_MAV_TYPES = range(19, 26)  # MAV_TYPE_VTOL_*: MC motors idle at VT_IDLE_PWM_MC
+
+
+@dataclass(frozen=True, eq=False)
+class LoggedMix:
+    """K paired cycles: what PX4's mixer was given and what it put out.
+
+    commands (K, 6) as in the module docstring; motors (K, N) normalized outputs in [0, 1]
+    (the legacy PWM mapped by `legacy_pwm_range`); armed (K,) bool (False also when not yet
+    known); timestamps_us (K,) of the outputs; params: the log's parameters.
+    """
+
+    path: str
+    flavour: Flavour
+    timestamps_us: NDArray[np.int64]
+    commands: NDArray[np.float64]
+    motors: NDArray[np.float64]
+    armed: NDArray[np.bool_]
+    params: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def sample_count(self) -> int:
+        return int(self.timestamps_us.shape[0])
+
+
+def legacy_pwm_range(params: dict[str, float]) -> tuple[float, float]:
+    """PWM of output 0 and 1: VT_IDLE_PWM_MC (VTOL in MC mode) or PWM_MIN, and PWM_MAX."""
+    vtol = int(params.get("MAV_TYPE", 2)) in VTOL_MAV_TYPES
+    low = params.get("VT_IDLE_PWM_MC") if vtol else None
+    return float(low if low is not None else params.get("PWM_MIN", 1000.0)), float(
+        params.get("PWM_MAX", 2000.0)
+    )
+
+
+def read_logged_mix(path: str | Path, motor_channels: list[int] | None = None) -> LoggedMix:
+    """A paired CSV (`<tag>_paired.csv`, parameters from `<tag>.json` beside it) or a .ulg."""
+    path = Path(path)
+    if not path.exists():
+        raise AirframeError(path, "no such file")
+    if path.suffix.lower() == ".ulg":
+        from .px4_ulog import read_ulog  # pyulog is needed for .ulg files only
+
+        return read_ulog(path, motor_channels)
+    return read_paired_csv(path)
+
+
+def sidecar_params(path: Path) -> dict[str, float]:
+    """Parameters of `<tag>.json` beside `<tag>_paired.csv`, or none."""
+    sidecar = path.with_name(path.name.removesuffix("_paired.csv") + ".json")
+    if not sidecar.exists():
+        return {}
+    params: dict[str, Any] = json.loads(sidecar.read_text()).get("params", {})
+    return {k: float(v) for k, v in params.items()}
+
+
+def read_paired_csv(path: Path) -> LoggedMix:
+    try:
+        with path.open(newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    except UnicodeDecodeError:
+        raise AirframeError(path, "not a CSV text file") from None
+    if not rows:
+        raise AirframeError(path, "no rows")
+    columns = list(rows[0])
+    params = sidecar_params(path)
+    if "torque_x" in columns:
+        flavour: Flavour = "control-allocator"
+        motor_cols = sorted((c for c in columns if c.startswith("motor_")), key=_index)
+        commands = _columns(path, rows, list(COMMAND_COLUMNS))
+        motors = _columns(path, rows, motor_cols)
+        stamps = _columns(path, rows, ["motors_timestamp_us"])[:, 0]
+    elif "roll" in columns:
+        flavour = "legacy"
+        motor_cols = sorted((c for c in columns if c.startswith("pwm_motor_")), key=_index)
+        rpyt = _columns(path, rows, ["roll", "pitch", "yaw", "thrust"])
+        commands = np.column_stack([rpyt[:, :3], np.zeros((len(rows), 2)), -rpyt[:, 3]])
+        low, high = legacy_pwm_range(params)
+        motors = (_columns(path, rows, motor_cols) - low) / (high - low)
+        stamps = _columns(path, rows, ["outputs_timestamp_us"])[:, 0]
+    else:
+        raise AirframeError(path, "neither torque_x (control allocator) nor roll (legacy) column")
+    armed = _columns(path, rows, ["armed"])[:, 0] == 1
+    return LoggedMix(str(path), flavour, stamps.astype(np.int64), commands, motors, armed, params)
+
+
+def _index(column: str) -> int:
+    return int(column.rsplit("_", 1)[1])
+
+
+def _columns(path: Path, rows: list[dict[str, str]], names: list[str]) -> NDArray[np.float64]:
+    out = np.empty((len(rows), len(names)))
+    for j, name in enumerate(names):
+        for i, row in enumerate(rows):
+            text = row.get(name)
+            if text is None:
+                raise AirframeError(path, "missing column", key=name)
+            try:
+                out[i, j] = float(text)
+            except ValueError:
+                raise AirframeError(
+                    path, f"row {i + 2}: not a number: {text!r}", key=name
+                ) from None
+    return out
