@@ -21,7 +21,9 @@ from .analysis import (
     thrust_to_weight,
 )
 from .errors import AirframeError
+from .reference_mixer import ReferenceResult, reference_mix
 from .rotor_geometry import rotor_axis, rotor_position
+from .tables import MixerTables, mixer_tables
 
 __version__ = "0.1.0"
 
@@ -31,7 +33,9 @@ __all__ = [
     "AirframeError",
     "Body",
     "HoverSolution",
+    "MixerTables",
     "RankInfo",
+    "ReferenceResult",
     "Rotor",
     "__version__",
     "actuation_class",
@@ -41,7 +45,9 @@ __all__ = [
     "controllable_directions",
     "hover_solution",
     "load_airframe",
+    "mixer_tables",
     "rank_info",
+    "reference_mix",
     "rotor_axis",
     "rotor_position",
     "thrust_to_weight",
