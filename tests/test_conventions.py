@@ -7,8 +7,8 @@ import math
 import re
 
 import numpy as np
-from conftest import REPO
 
+from conftest import REPO
 from mixer_py import WRENCH_AXES, allocation_column, analysis, rotor_axis, rotor_position
 from mixer_py.airframe import STANDARD_GRAVITY, Rotor
 from mixer_py.px4_geometry import FRD_TO_FLU

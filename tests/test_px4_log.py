@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 import pytest
-from conftest import REPO
 
+from conftest import REPO
 from mixer_py import AirframeError
 from mixer_py.px4_log import legacy_pwm_range, read_logged_mix
 

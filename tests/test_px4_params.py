@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 import pytest
-from conftest import REPO
 
+from conftest import REPO
 from mixer_py import AirframeError, allocation_matrix, load_airframe
 
 ULOG = REPO.parent / "shared" / "reference" / "ulog"

@@ -12,7 +12,6 @@ with thrust z negative up; the legacy thrust in [0, 1] is stored as thrust z = -
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +20,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from .csv_io import numeric_columns, read_rows
 from .errors import AirframeError
 
 Flavour = Literal["control-allocator", "legacy"]
@@ -81,50 +81,27 @@ def sidecar_params(path: Path) -> dict[str, float]:
 
 
 def read_paired_csv(path: Path) -> LoggedMix:
-    try:
-        with path.open(newline="") as handle:
-            rows = list(csv.DictReader(handle))
-    except UnicodeDecodeError:
-        raise AirframeError(path, "not a CSV text file") from None
-    if not rows:
-        raise AirframeError(path, "no rows")
-    columns = list(rows[0])
+    columns, rows = read_rows(path)
     params = sidecar_params(path)
     if "torque_x" in columns:
         flavour: Flavour = "control-allocator"
         motor_cols = sorted((c for c in columns if c.startswith("motor_")), key=_index)
-        commands = _columns(path, rows, list(COMMAND_COLUMNS))
-        motors = _columns(path, rows, motor_cols)
-        stamps = _columns(path, rows, ["motors_timestamp_us"])[:, 0]
+        commands = numeric_columns(path, rows, list(COMMAND_COLUMNS))
+        motors = numeric_columns(path, rows, motor_cols)
+        stamps = numeric_columns(path, rows, ["motors_timestamp_us"])[:, 0]
     elif "roll" in columns:
         flavour = "legacy"
         motor_cols = sorted((c for c in columns if c.startswith("pwm_motor_")), key=_index)
-        rpyt = _columns(path, rows, ["roll", "pitch", "yaw", "thrust"])
+        rpyt = numeric_columns(path, rows, ["roll", "pitch", "yaw", "thrust"])
         commands = np.column_stack([rpyt[:, :3], np.zeros((len(rows), 2)), -rpyt[:, 3]])
         low, high = legacy_pwm_range(params)
-        motors = (_columns(path, rows, motor_cols) - low) / (high - low)
-        stamps = _columns(path, rows, ["outputs_timestamp_us"])[:, 0]
+        motors = (numeric_columns(path, rows, motor_cols) - low) / (high - low)
+        stamps = numeric_columns(path, rows, ["outputs_timestamp_us"])[:, 0]
     else:
         raise AirframeError(path, "neither torque_x (control allocator) nor roll (legacy) column")
-    armed = _columns(path, rows, ["armed"])[:, 0] == 1
+    armed = numeric_columns(path, rows, ["armed"])[:, 0] == 1
     return LoggedMix(str(path), flavour, stamps.astype(np.int64), commands, motors, armed, params)
 
 
 def _index(column: str) -> int:
     return int(column.rsplit("_", 1)[1])
-
-
-def _columns(path: Path, rows: list[dict[str, str]], names: list[str]) -> NDArray[np.float64]:
-    out = np.empty((len(rows), len(names)))
-    for j, name in enumerate(names):
-        for i, row in enumerate(rows):
-            text = row.get(name)
-            if text is None:
-                raise AirframeError(path, "missing column", key=name)
-            try:
-                out[i, j] = float(text)
-            except ValueError:
-                raise AirframeError(
-                    path, f"row {i + 2}: not a number: {text!r}", key=name
-                ) from None
-    return out

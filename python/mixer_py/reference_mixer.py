@@ -5,6 +5,7 @@ only the slew limit, which needs the previous row, loops over the cycles.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -12,6 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 
 Vector = NDArray[np.float64]
 FLT_EPSILON = 1.1920929e-7  # gain() skips motors with |v_i| below this (section 3)
+CA_MIN_ENTRY = 0.2  # PX4's control allocator skips weaker entries (docs/mixer.md 3.1)
+ALGORITHMS = ("clip", "px4", "px4-ca")
 SATURATION_TOL = 1e-5  # section 5: demand "not delivered" beyond this
 LIMIT_TOL = 1e-6  # a motor within this of a limit (normalized thrust) is "at" it
 INPUT_INVALID, SLEW_LIMITED = 1, 2  # flag bits (section 5)
@@ -85,9 +88,10 @@ def command_from_thrust(t: ArrayLike, f: float) -> Vector:
     return y
 
 
-def gain(v: Vector, x: Vector, lo: Vector, hi: Vector) -> Vector:
-    """Section 3 gain(v, x, lo, hi) per row of x (K x N): k_min + k_max."""
-    usable = np.abs(v) >= FLT_EPSILON
+def gain(v: Vector, x: Vector, lo: Vector, hi: Vector, floor: float = FLT_EPSILON) -> Vector:
+    """Section 3 gain(v, x, lo, hi) per row of x (K x N): k_min + k_max, over the
+    motors with |v_i| >= floor."""
+    usable = np.abs(v) >= floor
     safe_v = np.where(usable, v, 1.0)
     k = np.where(x < lo, (lo - x) / safe_v, np.where(x > hi, (hi - x) / safe_v, 0.0))
     k = np.where(usable, k, 0.0)
@@ -95,18 +99,26 @@ def gain(v: Vector, x: Vector, lo: Vector, hi: Vector) -> Vector:
     return total
 
 
-def desaturate(v: Vector, x: Vector, lo: Vector, hi: Vector, reduce_only: bool = False) -> Vector:
+def desaturate(
+    v: Vector, x: Vector, lo: Vector, hi: Vector, reduce_only: bool = False,
+    floor: float = FLT_EPSILON,
+) -> Vector:  # fmt: skip
     """Section 3 desaturate: x + k1 v, then + k2 v with k2 = half the remaining gain; a
     row is left unchanged when reduce_only and k1 > 0."""
-    k1 = gain(v, x, lo, hi)
+    k1 = gain(v, x, lo, hi, floor)
     active = ~(reduce_only & (k1 > 0.0))
     x = x + np.where(active, k1, 0.0)[:, None] * v
-    k2 = 0.5 * gain(v, x, lo, hi)
+    k2 = 0.5 * gain(v, x, lo, hi, floor)
     return x + np.where(active, k2, 0.0)[:, None] * v
 
 
-def mix_px4(tables: TableLike, demand: Vector, airmode: int, yaw_headroom: float) -> Vector:
-    """Section 3 px4: PX4's sequential desaturation, before the final clip."""
+def mix_px4(
+    tables: TableLike, demand: Vector, airmode: int, yaw_headroom: float, allocator: bool = False
+) -> Vector:
+    """Section 3 px4: PX4's sequential desaturation, before the final clip; allocator:
+    the control allocator's flavour (section 3.1: entries below 0.2 skipped, the yaw
+    headroom a share of the output range)."""
+    desat = partial(desaturate, floor=CA_MIN_ENTRY if allocator else FLT_EPSILON)
     n, k = tables.mix.shape[0], demand.shape[0]
     col = {a: np.zeros(n) for a in AXIS_ORDER}
     amount = {a: np.zeros(k) for a in AXIS_ORDER}
@@ -118,17 +130,18 @@ def mix_px4(tables: TableLike, demand: Vector, airmode: int, yaw_headroom: float
     for axis in first:
         x = x + amount[axis][:, None] * col[axis]
     if airmode == 2:
-        x = desaturate(col["thrust"], x, lo, hi)
-        return desaturate(col["yaw"], x, lo, hi)
+        x = desat(col["thrust"], x, lo, hi)
+        return desat(col["yaw"], x, lo, hi)
     if airmode == 0:
-        x = desaturate(col["thrust"], x, lo, hi, reduce_only=True)
+        x = desat(col["thrust"], x, lo, hi, reduce_only=True)
         for axis in ("roll", "pitch", "fx", "fy"):
-            x = desaturate(col[axis], x, lo, hi)
+            x = desat(col[axis], x, lo, hi)
     else:
-        x = desaturate(col["thrust"], x, lo, hi)
+        x = desat(col["thrust"], x, lo, hi)
     x = x + amount["yaw"][:, None] * col["yaw"]  # mix_yaw
-    x = desaturate(col["yaw"], x, lo, hi + yaw_headroom)
-    return desaturate(col["thrust"], x, lo, hi, reduce_only=True)
+    headroom = yaw_headroom * (hi - lo) if allocator else yaw_headroom
+    x = desat(col["yaw"], x, lo, hi + headroom)
+    return desat(col["thrust"], x, lo, hi, reduce_only=True)
 
 
 def slew(
@@ -145,7 +158,7 @@ def slew(
 
 
 def _check(algorithm: str, airmode: int, f: float, idle: float, rates: tuple[float, ...]) -> None:
-    if algorithm not in ("clip", "px4") or airmode not in (0, 1, 2):
+    if algorithm not in ALGORITHMS or airmode not in (0, 1, 2):
         raise ValueError(f"unknown algorithm {algorithm!r} or airmode {airmode!r}")
     if not (0.0 <= f <= 1.0 and 0.0 <= idle < 1.0):
         raise ValueError(f"need thrust_model_factor in [0, 1] ({f}) and idle in [0, 1) ({idle})")
@@ -189,7 +202,7 @@ def reference_mix(
     stopped: ArrayLike | None = None,
 ) -> ReferenceResult:
     """Mix K cycles from reset: commands K x M in table axis order (1-D: one cycle);
-    algorithm "clip" or "px4" (airmode 0, 1, 2; yaw_headroom in normalized thrust);
+    algorithm "clip", "px4" or "px4-ca" (airmode 0, 1, 2; yaw_headroom in normalized thrust);
     thrust_model_factor f in [0, 1]; idle y_idle in [0, 1); slew_rate in command units
     per s with dt in s (either 0: off); stopped: N or K x N booleans.
     """
@@ -203,7 +216,7 @@ def reference_mix(
     if algorithm == "clip":
         x = demand @ tables.mix.T
     else:
-        x = mix_px4(tables, demand, airmode, yaw_headroom)
+        x = mix_px4(tables, demand, airmode, yaw_headroom, algorithm == "px4-ca")
     y = np.where(off, 0.0, command_from_thrust(np.clip(x, lo, hi), f))
     limited = np.zeros(shape[0], dtype=bool)
     if slew_rate > 0.0 and dt > 0.0:

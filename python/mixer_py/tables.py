@@ -17,7 +17,8 @@ from .allocation import allocation_matrix
 from .analysis import RANK_RTOL, controllable_axes, controllable_directions, rank_info
 
 Frame = Literal["flu", "frd"]
-Normalization = Literal["native", "px4"]
+Normalization = Literal["native", "px4", "px4-ca"]
+NORMALIZATIONS: tuple[Normalization, ...] = ("native", "px4", "px4-ca")
 # Table axis -> wrench row of Gamma_B, in the fixed table order (docs/mixer.md section 1).
 AXIS_WRENCH = {"roll": "tau_x", "pitch": "tau_y", "yaw": "tau_z", "fx": "fx", "fy": "fy",
                "thrust": "fz"}  # fmt: skip
@@ -28,6 +29,8 @@ FRD_SIGN = {"roll": 1.0, "pitch": -1.0, "yaw": -1.0, "fx": 1.0, "fy": -1.0, "thr
 # table takes -z as the thrust column (upward thrust positive).
 PX4_COLUMN = {"roll": 0, "pitch": 1, "yaw": 2, "fx": 3, "fy": 4, "thrust": 5}
 PX4_MIN_SCALE = 1e-3  # PX4: column scales below this are replaced by 1
+CA_MIN_ENTRY = 1e-3  # PX4 control allocator: entries below this count as zero, then are zeroed
+FLT_EPSILON = float(np.finfo(np.float32).eps)
 TABLE_DIGITS = 12  # significant digits kept: far above float32, far below LAPACK noise
 ATTAINABLE_TOL = 1e-6  # projector entries below this count as zero
 PX4_RULE = "roll, pitch, yaw and thrust when attainable, fx and fy when commandable alone"
@@ -109,7 +112,7 @@ def choose_axes(gamma: Vector, normalization: Normalization) -> tuple[str, ...]:
     chosen = []
     for axis in TABLE_AXES:
         row = WRENCH_AXES.index(AXIS_WRENCH[axis])
-        coupled_ok = normalization == "px4" and axis not in ("fx", "fy")
+        coupled_ok = normalization != "native" and axis not in ("fx", "fy")
         if AXIS_WRENCH[axis] in alone or (coupled_ok and diagonal[row] > ATTAINABLE_TOL):
             chosen.append(axis)
     return tuple(chosen)
@@ -177,9 +180,40 @@ def px4_normalized_mix(e_phys: Vector) -> tuple[Vector, NDArray[np.bool_]]:
     return b_px, replaced
 
 
-def px4_mix(e_phys: Vector, axes: tuple[str, ...], frame: Frame) -> tuple[Vector, str]:
+def px4_ca_normalized_mix(e_phys: Vector) -> tuple[Vector, NDArray[np.bool_]]:
+    """PX4's control allocator (ControlAllocationPseudoInverse, normalize_rpy on) on E_phys:
+    roll and pitch share sqrt(|B_col|^2 / (n / 2)) over the n actuators whose entry is
+    above 1e-3, the larger of the two; yaw the largest (signed) entry of its column; each
+    thrust axis the mean |entry| over its non-zero entries (z first; an empty x or y
+    column takes z's scale); then entries below 1e-3 are set to 0. Same return as
+    px4_normalized_mix; no scale is replaced, so the mask is all False."""
+    a_frd = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0]) @ e_phys
+    b = np.linalg.pinv(a_frd[[3, 4, 5, 0, 1, 2]])
+    scale = np.ones(6)
+    shared = []
+    for k in (0, 1):
+        count = np.count_nonzero(np.abs(b[:, k]) > CA_MIN_ENTRY)
+        shared.append(np.sqrt(np.sum(b[:, k] ** 2) / (count / 2.0)) if count else 1.0)
+    scale[0:2] = max(shared)
+    scale[2] = b[:, 2].max()
+    for k in (5, 4, 3):
+        magnitude = np.abs(b[:, k])
+        count = np.count_nonzero(magnitude > FLT_EPSILON)
+        scale[k] = magnitude.sum() / count if count else scale[5]
+    scale[scale <= FLT_EPSILON] = 1.0  # PX4 divides only by scales above FLT_EPSILON
+    b_ca: Vector = b / scale
+    b_ca[np.abs(b_ca) < CA_MIN_ENTRY] = 0.0
+    return b_ca, np.zeros(6, dtype=bool)
+
+
+def px4_mix(
+    e_phys: Vector, axes: tuple[str, ...], frame: Frame, normalization: Normalization
+) -> tuple[Vector, str]:
     """PX4's columns of the axes (frd, thrust = -z), flipped to flu when asked; a note."""
-    b_px, replaced = px4_normalized_mix(e_phys)
+    if normalization == "px4-ca":
+        b_px, replaced = px4_ca_normalized_mix(e_phys)
+    else:
+        b_px, replaced = px4_normalized_mix(e_phys)
     signs = [-1.0 if a == "thrust" else 1.0 for a in axes]
     if frame == "flu":
         signs = [s * FRD_SIGN[a] for s, a in zip(signs, axes, strict=True)]
@@ -197,7 +231,7 @@ def normalized(
     if normalization == "native":
         mix, scales = native_mix(e_phys, axes, frame)
         return mix, e_axes / np.where(scales > 0.0, scales, 1.0)[:, None], scales, ""
-    mix, note = px4_mix(e_phys, axes, frame)
+    mix, note = px4_mix(e_phys, axes, frame, normalization)
     effectiveness = np.linalg.pinv(mix).astype(np.float64)
     return mix, effectiveness, np.diag(e_axes @ mix).copy(), note  # own wrench per unit
 
@@ -205,13 +239,14 @@ def normalized(
 def mixer_tables(
     airframe: Airframe, frame: Frame | None = None, normalization: Normalization = "native"
 ) -> MixerTables:
-    """The tables of an airframe. frame None: "flu" for native, "frd" (PX4's own) for px4.
+    """The tables of an airframe. frame None: "flu" for native, "frd" (PX4's own) for the
+    PX4 normalizations.
 
     Raises ValueError naming the airframe file when no table can be made.
     """
     label = airframe.source_file or airframe.name
-    frame = ("frd" if normalization == "px4" else "flu") if frame is None else frame
-    if normalization not in ("native", "px4") or frame not in ("flu", "frd"):
+    frame = ("flu" if normalization == "native" else "frd") if frame is None else frame
+    if normalization not in NORMALIZATIONS or frame not in ("flu", "frd"):
         raise ValueError(f"{label}: unknown normalization {normalization!r} or frame {frame!r}")
     gamma = allocation_matrix(airframe)
     rank = rank_info(gamma).rank
@@ -219,7 +254,7 @@ def mixer_tables(
     if not axes:
         raise ValueError(f"{label}: no axis can be commanded (rank {rank}): no mixer table")
     mix, effectiveness, scales, extra = normalized(airframe, axes, frame, normalization)
-    note = axis_note(gamma, axes, rank, normalization == "px4") + extra
+    note = axis_note(gamma, axes, rank, normalization != "native") + extra
     if "thrust" in axes and not scales[axes.index("thrust")] > 0.0:
         raise ValueError(f"{label}: the rotors cannot make upward thrust: no mixer table")
     return MixerTables(

@@ -1,0 +1,52 @@
+"""Simulation of the paper's nonlinear multirotor model (eqs. 1-16), motors and energy.
+
+Modules: `vehicle` (rigid body), `motor` (command -> speed, lag), `integrate` (RK4),
+`plant` (the same step in C++), `energy`, `open_loop` (speed tables), `rotation`.
+Docs: docs/simulation.md; conventions: docs/conventions.md.
+"""
+
+from __future__ import annotations
+
+from .energy import DEFAULT_EFFICIENCY, Battery, HoverPower, hover_power, run_energy
+from .integrate import initial_state, rk4_step, step_commands
+from .motor import MotorModel, command_from_thrust, thrust_from_command
+from .open_loop import SimInputError, SpeedSchedule, Trajectory, read_speed_schedule, run_open_loop
+from .plant import CppPlant
+from .vehicle import (
+    DEFAULT_ATTITUDE,
+    Attitude,
+    Disturbance,
+    StateDerivative,
+    VehicleModel,
+    VehicleState,
+    gyroscopic_torque,
+    rigid_body_derivative,
+)
+
+__all__ = [
+    "DEFAULT_ATTITUDE",
+    "DEFAULT_EFFICIENCY",
+    "Attitude",
+    "Battery",
+    "CppPlant",
+    "Disturbance",
+    "HoverPower",
+    "MotorModel",
+    "SimInputError",
+    "SpeedSchedule",
+    "StateDerivative",
+    "Trajectory",
+    "VehicleModel",
+    "VehicleState",
+    "command_from_thrust",
+    "gyroscopic_torque",
+    "hover_power",
+    "initial_state",
+    "read_speed_schedule",
+    "rigid_body_derivative",
+    "rk4_step",
+    "run_energy",
+    "run_open_loop",
+    "step_commands",
+    "thrust_from_command",
+]

@@ -1,0 +1,128 @@
+"""Power and energy of the rotors (the paper's "energy consumption analysis", section 1).
+
+The paper gives no power formula (seed NOTES 6); the shaft power of a rotor is its drag
+torque times its speed, P_i = k_tau |omega_i|^3 in W (eq. 19 times omega). The battery
+delivers P_shaft / efficiency, the efficiency lumping motor and ESC (DEFAULT_EFFICIENCY).
+Momentum theory gives the ideal induced power of a rotor of thrust T and disk area A,
+T^1.5 / sqrt(2 rho A); figure of merit = ideal / shaft power. Formulas: docs/simulation.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..airframe import Airframe, Vector
+from ..analysis import hover_solution, thrust_to_weight
+from .motor import MotorModel
+
+# Motor (about 0.85-0.9 at hover load for a good outrunner) times ESC (about 0.95):
+# 0.8 is the usual planning figure for a small electric multirotor.
+DEFAULT_EFFICIENCY = 0.8
+DEFAULT_AIR_DENSITY = 1.225  # kg/m^3, ISA sea level
+DEFAULT_USABLE_FRACTION = 0.8  # of a LiPo's rated capacity, keeping it healthy
+
+
+@dataclass(frozen=True)
+class Battery:
+    """capacity_mah in mAh, voltage in V (nominal), usable_fraction in (0, 1]."""
+
+    capacity_mah: float
+    voltage: float
+    usable_fraction: float = DEFAULT_USABLE_FRACTION
+
+    def __post_init__(self) -> None:
+        ok = self.capacity_mah > 0 and self.voltage > 0 and 0 < self.usable_fraction <= 1
+        if not (ok and math.isfinite(self.capacity_mah) and math.isfinite(self.voltage)):
+            raise ValueError(f"battery: capacity > 0 mAh, voltage > 0 V, usable in (0, 1]: {self}")
+
+    @property
+    def usable_energy(self) -> float:
+        """Usable energy in J: mAh / 1000 * 3600 s/h * V * usable fraction."""
+        return self.capacity_mah * 3.6 * self.voltage * self.usable_fraction
+
+
+@dataclass(frozen=True)
+class HoverPower:
+    """Hover at level attitude. Powers in W, time in s; None where an input was not given.
+
+    speed: rotor speeds (rad/s); throttle: speed / omega_max; command: motor command y;
+    ideal_power: momentum theory (needs the radius); endurance: needs a battery.
+    """
+
+    speed: list[float]
+    throttle: list[float]
+    command: list[float]
+    shaft_power: float
+    electrical_power: float
+    efficiency: float
+    ideal_power: float | None
+    figure_of_merit: float | None
+    endurance: float | None
+    thrust_to_weight: float | None
+
+
+def shaft_power(k_tau: Vector, rotor_speed: Vector) -> Vector:
+    """Per-rotor shaft power k_tau |omega|^3 in W; rotor_speed (..., N) in rad/s."""
+    power: Vector = k_tau * np.abs(rotor_speed) ** 3
+    return power
+
+
+def ideal_induced_power(thrust: Vector, radius: float, air_density: float) -> Vector:
+    """Momentum theory, per rotor: T^1.5 / sqrt(2 rho pi r^2) in W (thrust in N, r in m)."""
+    area = math.pi * radius**2
+    power: Vector = np.abs(thrust) ** 1.5 / math.sqrt(2.0 * air_density * area)
+    return power
+
+
+def run_energy(
+    times: Vector, rotor_speed: Vector, k_tau: Vector, efficiency: float = DEFAULT_EFFICIENCY
+) -> float:
+    """Electrical energy in J over sampled speeds (K x N, rad/s at `times` s), trapezoidal."""
+    power = shaft_power(k_tau, rotor_speed).sum(axis=1) / efficiency
+    return float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(times)))
+
+
+def endurance(battery: Battery, electrical_power: float) -> float:
+    """Seconds of flight at a constant electrical power (W)."""
+    return battery.usable_energy / electrical_power
+
+
+def hover_power(
+    airframe: Airframe,
+    *,
+    efficiency: float = DEFAULT_EFFICIENCY,
+    radius: float | None = None,
+    air_density: float = DEFAULT_AIR_DENSITY,
+    battery: Battery | None = None,
+    thrust_model_factor: float = 0.0,
+) -> HoverPower:
+    """Hover power of an airframe (analysis.hover_solution), and its endurance."""
+    if not 0.0 < efficiency <= 1.0:
+        raise ValueError(f"efficiency must be in (0, 1], got {efficiency}")
+    hover = hover_solution(airframe)
+    if not hover.feasible:
+        raise ValueError(f"{airframe.source_file}: no hover: {hover.reason}")
+    speed = np.array(hover.omega)
+    k_tau = np.array([r.k_tau for r in airframe.rotors])
+    shaft = float(shaft_power(k_tau, speed).sum())
+    electrical = shaft / efficiency
+    ideal = None
+    if radius is not None:
+        thrust = np.array([r.k_f for r in airframe.rotors]) * speed**2  # eq. 17
+        ideal = float(ideal_induced_power(thrust, radius, air_density).sum())
+    motors = MotorModel.from_airframe(airframe, thrust_model_factor)
+    return HoverPower(
+        speed=hover.omega,
+        throttle=hover.throttle,
+        command=[float(y) for y in motors.command_from_speed(speed)],
+        shaft_power=shaft,
+        electrical_power=electrical,
+        efficiency=efficiency,
+        ideal_power=ideal,
+        figure_of_merit=None if ideal is None else ideal / shaft,
+        endurance=None if battery is None else endurance(battery, electrical),
+        thrust_to_weight=thrust_to_weight(airframe),
+    )
