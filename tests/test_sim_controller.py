@@ -10,7 +10,14 @@ import pytest
 from conftest import AIRFRAMES
 from mixer_py import hover_solution, load_airframe, mixer_tables
 from mixer_py.sim import VehicleModel, initial_state
-from mixer_py.sim.controller import Controller, Setpoint, control
+from mixer_py.sim.controller import (
+    Controller,
+    ControllerMemory,
+    Setpoint,
+    control,
+    windup_flags,
+)
+from mixer_py.sim.rotation import quaternion_from_euler
 
 
 def named(tables, command):
@@ -54,3 +61,65 @@ def test_fully_actuated_frame_pushes_sideways_without_tilting():
     command = named(tables, control(controller, state, Setpoint(np.array([1.0, -1, 0]))))
     assert command["fx"] > 0.0 and command["fy"] < 0.0
     assert abs(command["roll"]) < 1e-12 and abs(command["pitch"]) < 1e-12
+
+
+def memory_after(controller, state, setpoint, saturation, cycles=10):
+    memory = ControllerMemory()
+    for _ in range(cycles):
+        control(controller, state, setpoint, memory, saturation, dt=0.001)
+    return memory
+
+
+def test_rate_integrators_do_not_wind_up_the_way_the_mixer_is_saturated():
+    _, tables, controller, state = setup("fx6")
+    rolling = replace(state, angular_velocity=np.array([-1.0, 0.0, 0.0]))  # wants +roll
+    roll = tables.axes.index("roll")
+    free = memory_after(controller, rolling, Setpoint(), (0, 0, 0, 0))
+    assert free.rate_integral[0] > 0.0
+    up = [0, 0, 0, 0]
+    up[roll] = 1  # roll demand not delivered upwards: do not ask for more
+    assert memory_after(controller, rolling, Setpoint(), up).rate_integral[0] == 0.0
+    down = [0, 0, 0, 0]
+    down[roll] = -1  # saturated the other way: integrating up unwinds it, so allowed
+    assert memory_after(controller, rolling, Setpoint(), down).rate_integral[0] > 0.0
+
+
+def test_the_altitude_integrator_stops_while_thrust_is_saturated():
+    _, tables, controller, state = setup("quad_x")
+    below = Setpoint(np.array([0.0, 0.0, 1.0]))  # 1 m up: wants more thrust
+    thrust = tables.axes.index("thrust")
+    assert memory_after(controller, state, below, (0, 0, 0, 0)).velocity_integral[2] > 0.0
+    flags = [0, 0, 0, 0]
+    flags[thrust] = 1
+    assert memory_after(controller, state, below, flags).velocity_integral[2] == 0.0
+
+
+def test_a_stopped_motors_shortfall_is_not_taken_for_saturation():
+    saturation = (1, 0, 1, 1)
+    assert windup_flags(saturation, [2, 0, 0, 0, 0, 0]) == (0, 0, 0, 0)
+    assert windup_flags(saturation, [2, -1, 0, 0, 0, 0]) == saturation
+    assert windup_flags(saturation, [0, 0, 1, 0, 0, 0]) == saturation
+
+
+def test_a_large_yaw_error_does_not_turn_the_tilt_correction():
+    """PX4's reduced attitude: the roll error is corrected about the body x axis even when
+    the heading is 170 deg off (a plain quaternion error would rotate it towards pitch)."""
+    _, tables, controller, state = setup("fx6")
+    rolled = replace(state, attitude=np.array([0.2, 0.0, 0.0]), representation="euler")
+    command = named(tables, control(controller, rolled, Setpoint(yaw=np.radians(170.0))))
+    assert command["roll"] < 0.0 and abs(command["pitch"]) < 0.05 * abs(command["roll"])
+    assert command["yaw"] > 0.0  # and it turns the short way, left
+
+
+def test_euler_and_quaternion_states_give_the_same_command():
+    _, _, controller, state = setup("nfx6")
+    euler = np.array([0.1, -0.05, 0.3])
+    moved = replace(state, position=np.array([0.3, -0.2, 0.1]),
+                    angular_velocity=np.array([0.1, 0.2, -0.3]))  # fmt: skip
+    as_euler = replace(moved, attitude=euler, representation="euler")
+    as_quaternion = replace(moved, attitude=quaternion_from_euler(euler))
+    setpoint = Setpoint(np.array([1.0, 0.0, 0.5]), yaw=0.4)
+    np.testing.assert_allclose(
+        control(controller, as_euler, setpoint), control(controller, as_quaternion, setpoint),
+        rtol=1e-12, atol=1e-12,
+    )  # fmt: skip

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from .airframe_file import load_airframe
 from .errors import AirframeError
 from .export import FORMATS, generate_file
+from .mix_commands import add_mix_parsers
 from .report import info_report, info_text
 from .sim.commands import add_sim_parsers
 from .tables import NORMALIZATIONS
@@ -43,6 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     info.set_defaults(handler=run_info)
     add_generate_parser(commands)
     add_sim_parsers(commands)
+    add_mix_parsers(commands)
     return parser
 
 

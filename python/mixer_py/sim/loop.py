@@ -1,0 +1,261 @@
+"""The closed loop: controller -> C++ mixer -> C++ plant at a fixed control rate.
+
+Each cycle reads the true state (ideal sensors), runs `controller.control_step`, mixes the
+command with the C++ mixer (`mix_one`, docs/mixer.md) and steps the C++ plant (sim/plant.py)
+over the control period, in substeps of at most PLANT_DT. The run is bounded: a cycle
+count fixed before it starts, and it stops early when the vehicle hits the ground or leaves
+the flight envelope. Everything is recorded into preallocated arrays. Docs:
+docs/simulation.md (closed loop); frames and quaternions: docs/conventions.md.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from enum import Enum
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import _core
+from ..airframe import Airframe, Vector
+from ..analysis import hover_solution
+from ..mixing import MixerSettings, cpp_mixer
+from ..tables import MixerTables, mixer_tables
+from .control_law import control_step
+from .controller import (
+    Controller,
+    ControllerGains,
+    ControllerMemory,
+    Setpoint,
+    Target,
+    windup_flags,
+)
+from .integrate import initial_state
+from .motor import MotorModel
+from .plant import CppPlant
+from .rotation import euler_from_quaternion
+from .scenarios import Scenario
+from .vehicle import VehicleModel, VehicleState
+
+PLANT_DT = 1e-3  # s, the largest plant step
+RATE_RANGE = (250.0, 1000.0)  # Hz
+MAX_CYCLES = 1_000_000  # a bound on every run (1000 s at 1 kHz, about 250 MB recorded)
+PROGRESS_EVERY = 1000  # cycles between progress reports
+GROUND = 0.0  # m, earth z of the ground
+ENVELOPE_SPEED, ENVELOPE_RATE, ENVELOPE_DISTANCE = 100.0, 100.0, 1e4  # m/s, rad/s, m
+
+
+class ExitStatus(Enum):
+    """How a run ended; the values are sentences for reports."""
+
+    COMPLETED = "the scenario ran to its end"
+    CRASHED = "the vehicle hit the ground"
+    DIVERGED = "the state became non-finite or left the flight envelope"
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopResult:
+    """K samples, one per control cycle, at `times` (s, the cycle start).
+
+    State (earth frame, SI): position, velocity (K x 3), quaternion q_world_body (K x 4),
+    angular_velocity (K x 3, body), rotor_speed (K x N, rad/s); the controller's
+    desired_attitude (K x 4) and position_setpoint (K x 3), attitude_mode (K, bool: the
+    horizontal position was not controlled); the mixer's outputs (K x N), achieved,
+    unallocated (K x M, command units) and saturation (K x M, -1/0/+1). The rows of a
+    cycle that ended the run early hold its state and NaN mixer values.
+    """
+
+    scenario: Scenario
+    status: ExitStatus
+    airframe: Airframe
+    tables: MixerTables
+    times: Vector
+    position: Vector
+    velocity: Vector
+    quaternion: Vector
+    angular_velocity: Vector
+    rotor_speed: Vector
+    desired_attitude: Vector
+    position_setpoint: Vector
+    attitude_mode: NDArray[np.bool_]
+    outputs: NDArray[np.float32]
+    achieved: NDArray[np.float32]
+    unallocated: NDArray[np.float32]
+    saturation: NDArray[np.int8]
+
+    @property
+    def euler(self) -> Vector:
+        """[roll, pitch, yaw] in rad (K x 3), for plots."""
+        return np.array([euler_from_quaternion(q) for q in self.quaternion]).reshape(-1, 3)
+
+
+@dataclass(frozen=True)
+class _Event:
+    """What changes at a cycle: a setpoint, the total disturbance, or a motor stops."""
+
+    cycle: int
+    setpoint: Setpoint | None = None
+    disturbance: tuple[Vector, Vector] | None = None
+    motor: int | None = None
+
+
+@dataclass(eq=False)
+class _Flight:
+    scenario: Scenario
+    airframe: Airframe
+    tables: MixerTables
+    controller: Controller
+    memory: ControllerMemory
+    mixer: _core.Mixer
+    plant: CppPlant
+    cycles: int
+    failed: list[int]
+
+
+def run_closed_loop(
+    scenario: Scenario, progress: Callable[[float], None] | None = None
+) -> ClosedLoopResult:
+    """Fly a scenario; `progress` is told the fraction done every PROGRESS_EVERY cycles.
+
+    Raises ValueError for a scenario that cannot be flown (rate, airframe, no hover).
+    """
+    flight = _prepare(scenario)
+    events = _events(scenario, flight.cycles)
+    rows, m = flight.cycles, len(flight.tables.axes)
+    n = flight.airframe.rotor_count
+    state = np.zeros((rows, 13 + n))
+    record = (np.full((rows, n), np.nan, np.float32), np.full((rows, m), np.nan, np.float32),
+              np.full((rows, m), np.nan, np.float32), np.zeros((rows, m), np.int8),
+              np.zeros((rows, 4)))  # fmt: skip
+    status, samples = _fly(flight, events, state, record, progress)
+    return _result(flight, events, status, state[:samples], [r[:samples] for r in record])
+
+
+def _prepare(scenario: Scenario) -> _Flight:
+    cycles = round(scenario.duration * scenario.rate)
+    if not (RATE_RANGE[0] <= scenario.rate <= RATE_RANGE[1] and 0 < cycles <= MAX_CYCLES):
+        raise ValueError(
+            f"scenario {scenario.name!r}: the rate must be in {RATE_RANGE[0]:g}-"
+            f"{RATE_RANGE[1]:g} Hz and the duration give 1-{MAX_CYCLES} cycles"
+        )
+    if not scenario.setpoints or scenario.setpoints[0].time != 0.0:
+        raise ValueError(f"scenario {scenario.name!r}: the first setpoint must be at 0 s")
+    airframe = scenario.loaded_airframe()
+    bad = [f.motor for f in scenario.failures if not 0 <= f.motor < airframe.rotor_count]
+    if bad:
+        raise ValueError(f"{airframe.source_file}: no rotor {bad[0]} to fail (0-based)")
+    tables = mixer_tables(airframe)
+    gains = replace(ControllerGains.from_airframe(airframe), max_climb=scenario.climb_speed)
+    controller = Controller.from_airframe(airframe, tables, gains)
+    mixer = cpp_mixer(tables, MixerSettings(algorithm=scenario.algorithm))
+    plant = CppPlant(VehicleModel.from_airframe(airframe), MotorModel.from_airframe(airframe))
+    plant.set_state(_start(airframe, plant.model, scenario))
+    return _Flight(scenario, airframe, tables, controller, ControllerMemory(), mixer, plant,
+                   cycles, [])  # fmt: skip
+
+
+def _start(airframe: Airframe, model: VehicleModel, scenario: Scenario) -> VehicleState:
+    """Hovering at the first setpoint, level, rotors at the hover speeds."""
+    hover = hover_solution(airframe)
+    if not hover.feasible:
+        raise ValueError(f"{airframe.source_file}: cannot start hovering: {hover.reason}")
+    first = scenario.setpoints[0]
+    return initial_state(model, position=np.array(first.position),
+                         euler=np.array([0.0, 0.0, math.radians(first.yaw_deg)]),
+                         rotor_speed=np.array(hover.omega))  # fmt: skip
+
+
+def _events(scenario: Scenario, cycles: int) -> list[_Event]:
+    """All changes of the run in cycle order (times rounded to the nearest cycle)."""
+
+    def cycle(time: float) -> int:
+        return min(max(round(time * scenario.rate), 0), cycles)
+
+    events = [_Event(cycle(c.time), setpoint=c.setpoint()) for c in scenario.setpoints]
+    events += [_Event(cycle(f.time), motor=f.motor) for f in scenario.failures]
+    pulses = [(cycle(p.start), cycle(p.start + p.duration), p) for p in scenario.disturbances]
+    for boundary in sorted({c for start, end, _ in pulses for c in (start, end)}):
+        active = [p for start, end, p in pulses if start <= boundary < end]
+        force = np.sum([p.force_world for p in active], axis=0) if active else np.zeros(3)
+        torque = np.sum([p.torque_body for p in active], axis=0) if active else np.zeros(3)
+        pair = (np.asarray(force, np.float64), np.asarray(torque, np.float64))
+        events.append(_Event(boundary, disturbance=pair))
+    return sorted(events, key=lambda e: e.cycle)  # stable: setpoints first at equal cycles
+
+
+def _apply(flight: _Flight, event: _Event) -> Target | None:
+    """Carry out an event's disturbance or failure; the new target of a setpoint."""
+    if event.disturbance is not None:
+        flight.plant.core.set_disturbance(*event.disturbance)
+    if event.motor is not None:
+        flight.failed.append(event.motor)
+        mask = [k in flight.failed for k in range(flight.airframe.rotor_count)]
+        flight.mixer.set_stopped(mask)
+    return None if event.setpoint is None else Target.of(event.setpoint)
+
+
+def _fly(
+    flight: _Flight,
+    events: list[_Event],
+    state: Vector,
+    record: tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.float32],
+                  NDArray[np.int8], Vector],
+    progress: Callable[[float], None] | None,
+) -> tuple[ExitStatus, int]:  # fmt: skip
+    """The hot loop; returns how it ended and the number of samples recorded."""
+    core, mixer, c, memory = flight.plant.core, flight.mixer, flight.controller, flight.memory
+    outputs, achieved, unallocated, saturation, desired = record
+    dt = 1.0 / flight.scenario.rate
+    steps = max(1, math.ceil(dt / PLANT_DT - 1e-9))
+    flags: Sequence[int] = (0,) * len(flight.tables.axes)
+    target, pending, failed = Target.of(Setpoint()), list(reversed(events)), flight.failed
+    speed2, rate2 = ENVELOPE_SPEED**2, ENVELOPE_RATE**2
+    y = np.zeros(flight.airframe.rotor_count)  # the motor commands sent to the plant
+    for k in range(flight.cycles):
+        while pending and pending[-1].cycle <= k:
+            target = _apply(flight, pending.pop()) or target
+        row = state[k]
+        core.read_state(row)
+        x = row.tolist()
+        if not (GROUND < x[2] < ENVELOPE_DISTANCE and abs(x[0]) + abs(x[1]) < ENVELOPE_DISTANCE
+                and x[3] * x[3] + x[4] * x[4] + x[5] * x[5] < speed2
+                and x[10] * x[10] + x[11] * x[11] + x[12] * x[12] < rate2):  # fmt: skip
+            return _ending(x), k + 1
+        out = mixer.mix_one(control_step(c, memory, x, target, flags, dt), dt)
+        y[:] = outputs[k] = out.outputs
+        achieved[k], unallocated[k] = out.achieved, out.unallocated
+        saturation[k], desired[k] = out.saturation, memory.desired
+        flags = windup_flags(out.saturation.tolist(), out.motor_limit.tolist())
+        for motor in failed:
+            y[motor] = 0.0  # the physical failure, whatever the mixer was told
+        core.step_commands(y, dt / steps, steps)
+        if progress is not None and k % PROGRESS_EVERY == 0:
+            progress(k / flight.cycles)
+    return ExitStatus.COMPLETED, flight.cycles
+
+
+def _ending(x: list[float]) -> ExitStatus:
+    finite = all(math.isfinite(v) for v in x)
+    return ExitStatus.CRASHED if finite and x[2] <= GROUND else ExitStatus.DIVERGED
+
+
+def _result(
+    flight: _Flight, events: list[_Event], status: ExitStatus, state: Vector,
+    record: list[NDArray[Any]],
+) -> ClosedLoopResult:  # fmt: skip
+    samples = state.shape[0]
+    setpoint = np.zeros((samples, 3))
+    attitude_mode = np.zeros(samples, dtype=bool)
+    for event in events:
+        if event.setpoint is not None:
+            setpoint[event.cycle :] = event.setpoint.position
+            attitude_mode[event.cycle :] = event.setpoint.attitude is not None
+    return ClosedLoopResult(
+        flight.scenario, status, flight.airframe, flight.tables,
+        np.arange(samples) / flight.scenario.rate, state[:, 0:3], state[:, 3:6],
+        state[:, 6:10], state[:, 10:13], state[:, 13:], record[4], setpoint, attitude_mode,
+        record[0], record[1], record[2], record[3],
+    )  # fmt: skip
