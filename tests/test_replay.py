@@ -65,7 +65,10 @@ def test_allocator_and_legacy_flavours_differ_on_weak_entries():
     from dataclasses import replace
 
     weak_tables = replace(tables, mix=weak, effectiveness=np.linalg.pinv(weak))
-    command = np.array([[0.0, 0.0, 0.0, 1.0]])  # full thrust: motors 1-3 hit 1
+    # roll 0.5 at full thrust: motors 1, 2 above 1, motor 0 below 0. The legacy mixer
+    # counts motor 0's weak entry, gets a positive gain and (airmode 0) keeps the thrust;
+    # the allocator skips it and reduces the thrust.
+    command = np.array([[0.5, 0.0, 0.0, 1.0]])
     ca = mix_commands(weak_tables, command, MixerSettings("px4-ca", 0)).outputs
     legacy = mix_commands(weak_tables, command, MixerSettings("px4", 0)).outputs
     assert np.abs(ca - legacy).max() > 1e-3
