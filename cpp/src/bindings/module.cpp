@@ -4,8 +4,12 @@
 namespace py = pybind11;
 
 void bind_allocation(py::module_& m);
+void bind_mixer(py::module_& m);
+void bind_plant(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++ core of mixer_py (header-only library in cpp/include/mixer)";
   bind_allocation(m);
+  bind_mixer(m);
+  bind_plant(m);
 }

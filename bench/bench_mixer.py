@@ -1,0 +1,91 @@
+"""Benchmark of the C++ mixer: median ns per mix (bench/bench_mixer_cpp.cpp, built here with
+g++ -O2, portable: no -march) for clip and px4 on PX4's quad_x and a flat octorotor, and
+batch mixes per second through the pybind11 binding (clip, octorotor, K = 1,000,000).
+
+    python3 bench/bench_mixer.py [--cxx g++] [--k 1000000]
+
+Targets on the 2-core reference machine: clip <= 10 ns and px4 <= 80 ns per mix on the
+octorotor; >= 5 million mixes/s through Python.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from mixer_py import _core
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCE = ROOT / "bench" / "bench_mixer_cpp.cpp"
+# -DNDEBUG as in any release build (CMake's Release): it only removes Eigen's debug asserts.
+CXXFLAGS = ["-std=c++17", "-O2", "-DNDEBUG", "-Wall", "-Wextra", "-Werror"]
+
+
+def run_cpp(cxx: str) -> list[tuple[str, str, int, float, float]]:
+    with tempfile.TemporaryDirectory() as tmp:
+        exe = Path(tmp) / "bench_mixer_cpp"
+        include = ["-I", str(ROOT / "cpp" / "include"), "-I", "/usr/include/eigen3"]
+        subprocess.run([cxx, *CXXFLAGS, *include, str(SOURCE), "-o", str(exe)], check=True)
+        out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
+    rows = []
+    for line in out.splitlines():
+        table, algorithm, airmode, ns, saturated = line.split()
+        rows.append((table, algorithm, int(airmode), float(ns), float(saturated)))
+    return rows
+
+
+def octo_flat() -> tuple[np.ndarray, np.ndarray]:
+    """Flat octorotor, native normalization (docs/mixer.md section 1), as in the C++ bench."""
+    chi = np.deg2rad(22.5 + 45.0 * np.arange(8))
+    spin = np.where(np.arange(8) % 2 == 0, 1.0, -1.0)
+    e_phys = np.vstack([np.sin(chi), -np.cos(chi), 0.05 * spin, np.ones(8)])
+    mix_phys = np.linalg.pinv(e_phys)
+    s_rp = 0.5 / np.abs(mix_phys[:, :2]).max()
+    scales = np.array([s_rp, s_rp, 0.5 / np.abs(mix_phys[:, 2]).max(), 1 / mix_phys[:, 3].max()])
+    return mix_phys * scales, e_phys / scales[:, None]
+
+
+def python_batch(k: int, repeats: int = 7) -> tuple[float, float]:
+    """Median mixes per second of mix_batch for float32 and float64 commands."""
+    mix, effectiveness = octo_flat()
+    mixer = _core.Mixer(
+        ["roll", "pitch", "yaw", "thrust"], mix, effectiveness, np.zeros(8), np.ones(8)
+    )
+    mixer.algorithm = "clip"
+    rng = np.random.default_rng(0)
+    commands = rng.uniform(-0.6, 0.6, size=(k, 4))
+    commands[:, 3] = rng.uniform(0.1, 0.9, size=k)
+    rates = []
+    for data in (commands.astype(np.float32), commands):
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            mixer.mix_batch(data, 0.0)
+            times.append(time.perf_counter() - start)
+        rates.append(k / statistics.median(times))
+    return rates[0], rates[1]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cxx", default="g++")
+    parser.add_argument("--k", type=int, default=1_000_000)
+    args = parser.parse_args()
+    print(f"C++ ({' '.join(CXXFLAGS)}), median of 21 x 200,000 mixes, varied commands")
+    print(f"{'table':8} {'algorithm':10} {'airmode':>7} {'ns/mix':>8} {'saturated':>10}")
+    for table, algorithm, airmode, ns, saturated in run_cpp(args.cxx):
+        print(f"{table:8} {algorithm:10} {airmode:>7} {ns:8.1f} {saturated:10.0%}")
+    f32, f64 = python_batch(args.k)
+    print(f"Python mix_batch, clip, octorotor, K = {args.k:,}:")
+    print(f"  float32 commands: {f32 / 1e6:6.2f} million mixes/s")
+    print(f"  float64 commands: {f64 / 1e6:6.2f} million mixes/s (converted in the binding)")
+
+
+if __name__ == "__main__":
+    main()

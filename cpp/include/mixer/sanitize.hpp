@@ -1,0 +1,36 @@
+// Command sanitizing, before anything else (docs/mixer.md section 2): a non-finite entry
+// becomes 0 and sets kFlagInputInvalid; then each entry is clamped to its range, thrust
+// [0, 1] and the others [-1, 1]. The clamped vector is the demand d.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "mixer/clip.hpp"
+#include "mixer/tables.hpp"
+#include "mixer/types.hpp"
+#include "mixer/vectors.hpp"
+
+namespace mixer {
+
+// command, sanitized, demand: dim M, command units; lower: dim M, range lower ends (-1 or 0).
+// sanitized keeps out-of-range values (saturation feedback needs them, section 5).
+template <int M>
+MIXER_INLINE std::uint32_t sanitize_command(const float (&command)[M], const float (&lower)[M],
+                                            float (&sanitized)[M], float (&demand)[M]) {
+  static_assert(M >= 1 && M <= kMaxAxes, "axis count must be in [1, 6]");
+  std::uint32_t invalid = 0u;
+  for (int j = 0; j < M; ++j) {
+    // On the bit pattern, branch-free: a non-finite entry (exponent all ones) becomes +0.
+    std::uint32_t bits = 0u;
+    std::memcpy(&bits, &command[j], sizeof bits);
+    const std::uint32_t non_finite = (bits & 0x7f800000u) == 0x7f800000u ? 1u : 0u;
+    bits &= non_finite - 1u;
+    std::memcpy(&sanitized[j], &bits, sizeof bits);
+    invalid |= non_finite;
+    demand[j] = clamp_value(sanitized[j], lower[j], 1.0f);
+  }
+  return invalid != 0u ? kFlagInputInvalid : 0u;
+}
+
+}  // namespace mixer

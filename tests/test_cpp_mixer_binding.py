@@ -1,0 +1,215 @@
+"""The pybind11 boundary of the C++ mixer (mixer_py._core.Mixer): size dispatch, input
+validation (ValueError), dtype handling, and state carried across calls."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+
+from mixer_py import _core
+
+AXES6 = ["roll", "pitch", "yaw", "fx", "fy", "thrust"]
+R = 0.707107
+QUAD_MIX = np.array([[-R, R, 1, 1], [R, -R, 1, 1], [R, R, -1, 1], [-R, -R, -1, 1]], dtype=float)
+
+
+def quad(**config: object) -> _core.Mixer:
+    mixer = _core.Mixer(
+        ["roll", "pitch", "yaw", "thrust"],
+        QUAD_MIX,
+        np.linalg.pinv(QUAD_MIX),
+        np.zeros(4),
+        np.ones(4),
+    )
+    for name, value in config.items():
+        setattr(mixer, name, value)
+    return mixer
+
+
+@pytest.mark.parametrize("n", range(1, 13))
+def test_every_size_and_axis_subset_mixes(n: int) -> None:
+    rng = np.random.default_rng(n)
+    for m in range(1, 7):
+        axes = [AXES6[a] for a in sorted(rng.choice(6, size=m, replace=False))]
+        mix = rng.uniform(-1, 1, size=(n, m))
+        mixer = _core.Mixer(axes, mix, np.linalg.pinv(mix), -np.ones(n), np.ones(n))
+        mixer.algorithm = "clip"
+        assert (mixer.rotor_count, mixer.axis_count) == (n, m)
+        commands = rng.uniform(0, 0.05, size=(50, m))
+        out = mixer.mix_batch(commands)
+        assert out.outputs.shape == (50, n) and out.achieved.shape == (50, m)
+        np.testing.assert_allclose(out.outputs, commands @ mix.T, atol=1e-6)
+        achieved = out.thrust.astype(float) @ np.linalg.pinv(mix).T
+        np.testing.assert_allclose(out.achieved, achieved, atol=1e-6)
+        if n >= m:  # full column rank: pinv(mix) @ mix = I
+            np.testing.assert_allclose(out.achieved, commands, atol=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"mix": np.ones((4, 3))}, "mix must have shape"),
+        ({"effectiveness": np.ones((4, 3))}, "effectiveness must have shape"),
+        ({"output_min": np.zeros(3)}, "output_min must have shape"),
+        ({"output_max": np.array([1, 1, 1, np.nan])}, "output_max must be finite"),
+        ({"mix": np.full((4, 4), np.inf)}, "mix must be finite"),
+        ({"mix": np.full((4, 4), 1e300)}, "mix must be finite"),
+        ({"output_min": np.full(4, 2.0)}, "output_min <= output_max"),
+        ({"axes": ["pitch", "roll", "yaw", "thrust"]}, "in order"),
+        ({"axes": ["roll", "pitch", "yaw", "z"]}, "roll, pitch, yaw, fx, fy, thrust"),
+        ({"axes": []}, "axis count M must be in [1, 6]"),
+        ({"scales": np.ones(3)}, "scales must have shape"),
+    ],
+)
+def test_bad_tables_raise_value_error(kwargs: dict[str, object], message: str) -> None:
+    args: dict[str, object] = {
+        "axes": ["roll", "pitch", "yaw", "thrust"],
+        "mix": QUAD_MIX,
+        "effectiveness": np.linalg.pinv(QUAD_MIX),
+        "output_min": np.zeros(4),
+        "output_max": np.ones(4),
+    }
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        _core.Mixer(**args)  # type: ignore[arg-type]
+
+
+def test_rotor_count_out_of_range_raises() -> None:
+    mix = np.ones((13, 1))
+    with pytest.raises(ValueError, match="N in"):
+        _core.Mixer(["thrust"], mix, mix.T, np.zeros(13), np.ones(13))
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "message"),
+    [
+        ("airmode", 3, "airmode must be 0, 1 or 2"),
+        ("airmode", -1, "airmode must be 0, 1 or 2"),
+        ("algorithm", "wls", "'clip', 'px4' or 'px4-ca'"),
+        ("thrust_model_factor", 1.5, "thrust_model_factor must be in"),
+        ("thrust_model_factor", float("nan"), "thrust_model_factor must be in"),
+        ("idle", 1.0, "idle must be in"),
+        ("slew_rate", -1.0, "slew_rate"),
+        ("slew_rate", float("inf"), "slew_rate"),
+        ("yaw_headroom", -0.1, "yaw_headroom"),
+    ],
+)
+def test_bad_config_raises_and_keeps_the_old_value(name: str, value: object, message: str) -> None:
+    mixer = quad()
+    before = getattr(mixer, name)
+    with pytest.raises(ValueError, match=message):
+        setattr(mixer, name, value)
+    assert getattr(mixer, name) == before
+
+
+def test_config_round_trips_in_float32() -> None:
+    mixer = quad(algorithm="clip", airmode=2, thrust_model_factor=0.3, idle=0.1, slew_rate=7.5)
+    assert (mixer.algorithm, mixer.airmode) == ("clip", 2)
+    assert mixer.thrust_model_factor == np.float32(0.3) and mixer.idle == np.float32(0.1)
+    assert mixer.slew_rate == 7.5 and mixer.yaw_headroom == np.float32(0.15)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda m: m.mix_one(np.zeros(3)), r"shape \(M,\) with M = 4"),
+        (lambda m: m.mix_one(np.zeros((1, 4))), r"shape \(M,\)"),
+        (lambda m: m.mix_batch(np.zeros(4)), r"shape \(K, M\)"),
+        (lambda m: m.mix_batch(np.zeros((5, 5))), r"shape \(K, M\)"),
+        (lambda m: m.mix_batch(np.zeros((5, 4)), -0.01), "dt must be finite and >= 0"),
+        (lambda m: m.mix_one(np.zeros(4), float("nan")), "dt must be finite"),
+        (lambda m: m.mix_one(["a", "b", "c", "d"]), "numeric array"),
+        (lambda m: m.set_stopped([True, False]), "N = 4 entries"),
+        (lambda m: m.set_stopped(16), r"\[0, 2\*\*N\)"),
+    ],
+)
+def test_bad_calls_raise_value_error(call: Callable[[_core.Mixer], object], message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        call(quad())
+
+
+def test_float64_and_float32_commands_agree_and_huge_values_clamp() -> None:
+    rng = np.random.default_rng(0)
+    commands = rng.uniform(-1.5, 1.5, size=(500, 4))
+    a = quad().mix_batch(commands)
+    b = quad().mix_batch(commands.astype(np.float32))
+    c = quad().mix_batch(np.asfortranarray(commands.astype(np.float32)))
+    for x, y in ((a, b), (a, c)):
+        for field in x._fields:
+            np.testing.assert_array_equal(getattr(x, field), getattr(y, field))
+    huge = quad().mix_one([1e300, 0.0, 0.0, 1e300])  # finite: a clamped demand, not invalid
+    assert huge.flags == 0 and huge.saturation[0] == 1
+    np.testing.assert_array_equal(huge.outputs, quad().mix_one([1.0, 0.0, 0.0, 1.0]).outputs)
+    inf = quad().mix_one([np.inf, 0.0, 0.0, 0.5])
+    assert inf.flags == _core.FLAG_INPUT_INVALID and inf.saturation[0] == 0
+
+
+def test_state_carries_across_calls_and_reset_forgets_it() -> None:
+    rng = np.random.default_rng(1)
+    commands = rng.uniform(0, 1, size=(400, 4))
+    whole = quad(slew_rate=10.0).mix_batch(commands, 0.004)
+    split = quad(slew_rate=10.0)
+    first, second = split.mix_batch(commands[:150], 0.004), split.mix_batch(commands[150:], 0.004)
+    np.testing.assert_array_equal(np.vstack([first.outputs, second.outputs]), whole.outputs)
+    one = quad(slew_rate=10.0)
+    rows = np.array([one.mix_one(c, 0.004).outputs for c in commands[:20]])
+    np.testing.assert_array_equal(rows, whole.outputs[:20])
+    split.reset()  # the next cycle is not slew-limited again
+    again = split.mix_batch(commands[:1], 0.004)
+    np.testing.assert_array_equal(again.outputs, whole.outputs[:1])
+    assert np.any(np.abs(whole.outputs[1] - whole.outputs[0]) > 0.039)
+
+
+def test_set_stopped_accepts_bools_and_bit_masks() -> None:
+    mixer = quad()
+    mixer.set_stopped([False, True, False, True])
+    assert mixer.stopped == [False, True, False, True]
+    mixer.set_stopped(np.array([True, False, False, False]))
+    assert mixer.stopped == [True, False, False, False]
+    mixer.set_stopped(0b0110)
+    assert mixer.stopped == [False, True, True, False]
+    out = mixer.mix_one([0.0, 0.0, 0.0, 0.6])
+    np.testing.assert_array_equal(out.outputs, np.array([0.6, 0.0, 0.0, 0.6], dtype=np.float32))
+    np.testing.assert_array_equal(out.motor_limit, [0, 2, 2, 0])
+    mixer.reset()  # the stopped mask is an operator setting: reset keeps it
+    assert mixer.stopped == [False, True, True, False]
+
+
+def test_results_are_named_tuples_of_the_documented_dtypes() -> None:
+    out = quad().mix_batch(np.zeros((3, 4)))
+    assert isinstance(out, tuple) and out._fields == _core.MixOutput._fields
+    dtypes = [np.float32] * 4 + [np.int8, np.int8, np.uint32]
+    assert [a.dtype for a in out] == dtypes
+    assert [a.shape for a in out] == [(3, 4)] * 6 + [(3,)]
+    empty = quad().mix_batch(np.zeros((0, 4)))
+    assert empty.outputs.shape == (0, 4) and empty.flags.shape == (0,)
+
+
+def test_stopping_a_motor_is_immediate_and_not_a_slew_event() -> None:
+    mixer = quad(algorithm="clip", slew_rate=10.0)  # 0.1 per 10 ms cycle
+    hover = np.array([0.0, 0.0, 0.0, 0.5])
+    for _ in range(10):
+        settled = mixer.mix_one(hover, 0.01)
+    assert settled.flags == 0
+    mixer.set_stopped([True, False, False, False])
+    out = mixer.mix_one(hover, 0.01)  # motor 0: 0.5 -> 0 at once; the others do not move
+    np.testing.assert_array_equal(out.outputs, np.array([0.0, 0.5, 0.5, 0.5], dtype=np.float32))
+    assert out.flags == 0
+    mixer.set_stopped([False] * 4)
+    restart = mixer.mix_one(hover, 0.01)  # restarting motor 0 ramps up from 0
+    np.testing.assert_allclose(restart.outputs, [0.1, 0.5, 0.5, 0.5], atol=1e-6)
+    assert restart.flags == _core.FLAG_SLEW_LIMITED
+
+
+def test_a_move_of_exactly_one_slew_step_is_not_limited() -> None:
+    # float32: 0.18 - 0.06 == 30 * 0.004 == 0.120000005, but 0.18 - 0.120000005 rounds to
+    # 0.060000002: clamping to previous - step would land beside the target and flag a limit.
+    mixer = quad(algorithm="clip", slew_rate=30.0)
+    thrust = np.array([0.06, 0.18, 0.06, 0.18], dtype=np.float32)
+    commands = np.zeros((4, 4), dtype=np.float32)
+    commands[:, 3] = thrust
+    out = mixer.mix_batch(commands, 0.004)
+    np.testing.assert_array_equal(out.outputs, np.repeat(thrust[:, None], 4, axis=1))
+    np.testing.assert_array_equal(out.flags, [0, 0, 0, 0])
