@@ -1,7 +1,8 @@
 """Simulation of the paper's nonlinear multirotor model (eqs. 1-16), motors and energy.
 
 Modules: `vehicle` (rigid body), `motor` (command -> speed, lag), `integrate` (RK4),
-`plant` (the same step in C++), `energy`, `open_loop` (speed tables), `rotation`.
+`plant` (the same step in C++), `energy`, `open_loop` (speed tables), `rotation`; the
+closed loop: `controller`, `scenarios`, `loop`, `metrics`, `plots`.
 Docs: docs/simulation.md; conventions: docs/conventions.md.
 """
 
@@ -9,9 +10,12 @@ from __future__ import annotations
 
 from .energy import DEFAULT_EFFICIENCY, Battery, HoverPower, hover_power, run_energy
 from .integrate import initial_state, rk4_step, step_commands
+from .loop import ClosedLoopResult, ExitStatus, run_closed_loop
+from .metrics import metrics, report
 from .motor import MotorModel, command_from_thrust, thrust_from_command
 from .open_loop import SimInputError, SpeedSchedule, Trajectory, read_speed_schedule, run_open_loop
 from .plant import CppPlant
+from .scenarios import SCENARIOS, Scenario, scenario
 from .vehicle import (
     DEFAULT_ATTITUDE,
     Attitude,
@@ -26,12 +30,16 @@ from .vehicle import (
 __all__ = [
     "DEFAULT_ATTITUDE",
     "DEFAULT_EFFICIENCY",
+    "SCENARIOS",
     "Attitude",
     "Battery",
+    "ClosedLoopResult",
     "CppPlant",
     "Disturbance",
+    "ExitStatus",
     "HoverPower",
     "MotorModel",
+    "Scenario",
     "SimInputError",
     "SpeedSchedule",
     "StateDerivative",
@@ -42,11 +50,15 @@ __all__ = [
     "gyroscopic_torque",
     "hover_power",
     "initial_state",
+    "metrics",
     "read_speed_schedule",
+    "report",
     "rigid_body_derivative",
     "rk4_step",
+    "run_closed_loop",
     "run_energy",
     "run_open_loop",
+    "scenario",
     "step_commands",
     "thrust_from_command",
 ]
