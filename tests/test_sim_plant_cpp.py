@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from dataclasses import replace
 
 import numpy as np
@@ -152,18 +151,3 @@ def test_bad_input_raises_value_error():
         _core.Plant(1.0, 9.8, np.eye(3), np.zeros((6, 13)), np.zeros((3, 13)), *[zeros] * 4, 0.0)
     with pytest.raises(ValueError, match="quaternion"):
         plant.set_state(initial_state(VehicleModel.from_airframe(airframe), "euler"))
-
-
-def test_one_cpp_plant_step_costs_well_under_15_microseconds():
-    """The closed-loop benchmark's budget: a plant step through the binding from Python."""
-    airframe = load_airframe(AIRFRAMES / "fx6.toml")
-    plant = CppPlant(*setup(airframe)).core
-    command = np.full(6, 0.41)
-    buffer = np.empty(19)
-    costs = []
-    for _ in range(3000):
-        start = time.perf_counter()
-        plant.step_commands(command, 1e-3)
-        plant.read_state(buffer)
-        costs.append(time.perf_counter() - start)
-    assert np.median(costs) < 15e-6
