@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 REPO = Path(__file__).resolve().parents[1]
 AIRFRAMES = REPO / "airframes"
@@ -22,3 +24,10 @@ def write_airframe(tmp_path: Path) -> Callable[[str, str], Path]:
         return path
 
     return write
+
+
+# CI runs hypothesis derandomized: the same examples on every run, so that a landing
+# cannot fail on a fresh random draw; local runs keep exploring new examples.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")

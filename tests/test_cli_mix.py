@@ -45,7 +45,8 @@ def test_mix_csv_columns_and_values(tmp_path, algorithm, airmode):
 
 
 @pytest.mark.parametrize(("header", "message"), [
-    ("roll,pitch,yaw,thrust,fx\n0,0,0,0.5,0\n", "key 'fx': unknown column (table axes: roll, pitch, yaw, thrust)"),
+    ("roll,pitch,yaw,thrust,fx\n0,0,0,0.5,0\n",
+     "key 'fx': unknown column (table axes: roll, pitch, yaw, thrust)"),
     ("roll,pitch,yaw\n0,0,0\n", "key 'thrust': missing column"),
     ("roll,pitch,yaw,thrust\n0,0,zero,0.5\n", "key 'yaw': row 2: not a number: 'zero'"),
 ])  # fmt: skip

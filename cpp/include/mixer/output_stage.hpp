@@ -1,9 +1,11 @@
 // Output stage (docs/mixer.md section 4): motor limits with idle as a thrust-space lower
 // limit, thrust model inversion, slew limiting, stopped motors. Thrust model: thrust_curve.hpp
-// (applied coefficient by coefficient with std::sqrt: Eigen's packet sqrt is approximate).
+// (applied coefficient by coefficient with std::sqrt, exact to the float). Plain float arrays
+// of dim N and loops over the motors, which GCC vectorizes at -O2 (clip.hpp).
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "mixer/clip.hpp"
 #include "mixer/state.hpp"
@@ -18,14 +20,15 @@ namespace mixer {
 inline constexpr float kMotorLimitTolerance = 1e-6f;
 
 // Limits of running motors, dim N, in thrust (lo, hi) and in commands (y_lo, y_hi).
+// 16-byte aligned so that the vectorized loops load them whole.
 template <int N>
 struct MotorLimits {
-  MotorVector<N> lo;    // max(output_min, t_idle); a reversible rotor (output_min < 0): no idle
-  MotorVector<N> hi;    // output_max
-  MotorVector<N> y_lo;  // command at lo (exactly y_idle where idle is the limit)
-  MotorVector<N> y_hi;  // command at hi
-  MotorVector<N> at_lo;  // lo + kMotorLimitTolerance: thrust at or below it, motor_limit -1
-  MotorVector<N> at_hi;  // hi - kMotorLimitTolerance: thrust at or above it, motor_limit +1
+  alignas(16) float lo[N];    // max(output_min, t_idle); a reversible rotor (output_min < 0): no idle
+  alignas(16) float hi[N];    // output_max
+  alignas(16) float y_lo[N];  // command at lo (exactly y_idle where idle is the limit)
+  alignas(16) float y_hi[N];  // command at hi
+  alignas(16) float at_lo[N];  // lo + kMotorLimitTolerance: thrust at or below it, motor_limit -1
+  alignas(16) float at_hi[N];  // hi - kMotorLimitTolerance: thrust at or above it, motor_limit +1
 };
 
 // output_min, output_max: dim N, normalized thrust; idle: y_idle; f: thrust model factor.
@@ -41,12 +44,12 @@ MotorLimits<N> make_motor_limits(const float (&output_min)[N], const float (&out
     const float lo = idle_applies ? t_idle : output_min[i];
     const float y_hi = command_from_thrust(hi, f);
     const float y_lo = idle_applies ? idle : command_from_thrust(lo, f);
-    limits.hi(i) = hi;
-    limits.lo(i) = lo < hi ? lo : hi;
-    limits.y_hi(i) = y_hi;
-    limits.y_lo(i) = y_lo < y_hi ? y_lo : y_hi;
-    limits.at_lo(i) = limits.lo(i) + kMotorLimitTolerance;
-    limits.at_hi(i) = hi - kMotorLimitTolerance;
+    limits.hi[i] = hi;
+    limits.lo[i] = lo < hi ? lo : hi;
+    limits.y_hi[i] = y_hi;
+    limits.y_lo[i] = y_lo < y_hi ? y_lo : y_hi;
+    limits.at_lo[i] = limits.lo[i] + kMotorLimitTolerance;
+    limits.at_hi[i] = hi - kMotorLimitTolerance;
   }
   return limits;
 }
@@ -56,60 +59,94 @@ inline float slew_step(float slew_rate, float dt) {
   return slew_rate > 0.0f && dt > 0.0f ? slew_rate * dt : 0.0f;
 }
 
-// Commands y for thrust x (x inside [lo, hi]), kept inside [y_lo, y_hi] against rounding.
+// Commands y for thrust x (x inside [lo, hi]) with f > 0, kept inside [y_lo, y_hi] against
+// rounding. (f = 0 is the identity, and then y_lo, y_hi equal lo, hi exactly: the caller
+// skips this pass.)
 template <int N>
-MIXER_INLINE MotorVector<N> commands_from_thrust(const MotorVector<N>& x,
-                                                 const MotorLimits<N>& limits, float f) {
-  if (f > 0.0f) {
-    const auto inverse = [f](float t) { return command_from_thrust(t, f); };
-    return clamp_to_limits(MotorVector<N>(x.unaryExpr(inverse)), limits.y_lo, limits.y_hi);
+MIXER_INLINE void commands_from_thrust(float (&x)[N], const MotorLimits<N>& limits, float f) {
+  for (int i = 0; i < N; ++i) {
+    x[i] = clamp_value(command_from_thrust(x[i], f), limits.y_lo[i], limits.y_hi[i]);
   }
-  return x;  // f = 0: the identity, and y_lo, y_hi equal lo, hi exactly
 }
 
-// Thrust t(y) of commands y, dim N.
+// Thrust t(y) of commands y (f > 0), dim N.
 template <int N>
-MIXER_INLINE MotorVector<N> thrust_from_commands(const MotorVector<N>& y, float f) {
-  if (f > 0.0f) {
-    return y.unaryExpr([f](float command) { return thrust_from_command(command, f); });
+MIXER_INLINE void thrust_from_commands(const float (&y)[N], float f, float (&t)[N]) {
+  for (int i = 0; i < N; ++i) {
+    t[i] = thrust_from_command(y[i], f);
   }
-  return y;
 }
 
 // target moved at most `step` (> 0, command units) from `previous`, dim N. The test is on
 // the move itself, so a move of exactly `step` lands on the target (clamping to
 // previous +- step instead would round it an ulp off and report a limit that did not act).
 template <int N>
-MotorVector<N> slew_limit(float step, const MotorVector<N>& previous,
-                          const MotorVector<N>& target) {
-  MotorVector<N> y;
+MIXER_INLINE void slew_limit(float step, const float (&previous)[N], const float (&target)[N],
+                             float (&y)[N]) {
   for (int i = 0; i < N; ++i) {
-    const float move = target(i) - previous(i);
-    y(i) = move > step ? previous(i) + step : (move < -step ? previous(i) - step : target(i));
+    const float move = target[i] - previous[i];
+    y[i] = move > step ? previous[i] + step : (move < -step ? previous[i] - step : target[i]);
   }
-  return y;
 }
 
 // Commands of stopped motors set to exactly +0 (section 4.4), dim N.
 template <int N>
-MotorVector<N> stopped_to_zero(MotorVector<N> y, const bool (&stopped)[N]) {
+MIXER_INLINE void stopped_to_zero(float (&y)[N], const bool (&stopped)[N]) {
   for (int i = 0; i < N; ++i) {
-    y(i) = stopped[i] ? 0.0f : y(i);
+    y[i] = stopped[i] ? 0.0f : y[i];
   }
-  return y;
+}
+
+// True if some motor is stopped: the N flags read as whole 64-bit words (one test for up
+// to eight motors instead of a byte loop).
+template <int N>
+MIXER_INLINE bool any_stopped(const bool (&stopped)[N]) {
+  constexpr int kWords = (N + 7) / 8;
+  std::uint64_t words[kWords] = {};
+  std::memcpy(words, stopped, sizeof stopped);
+  std::uint64_t any = 0u;
+  for (int w = 0; w < kWords; ++w) {
+    any |= words[w];
+  }
+  return any != 0u;
 }
 
 // motor_limit codes of running motors from the thrust t their final commands make: +1 at
-// hi, -1 at lo (+1 when they coincide), 0 between (dim N). Integer arithmetic on the two
-// comparisons: no branch. Stopped motors (+2) are marked by the caller.
+// hi, -1 at lo (+1 when they coincide), 0 between (dim N). Computed as 32-bit lanes (what
+// the vectorized compares give), then narrowed to int8 by narrow_codes (vectors.hpp): a few
+// wide stores instead of N byte stores. Stopped motors (+2) are marked by the
+// caller.
 template <int N>
-MIXER_INLINE void motor_limit_codes(const MotorVector<N>& t, const MotorLimits<N>& limits,
+MIXER_INLINE void motor_limit_codes(const float (&t)[N], const MotorLimits<N>& limits,
                                     std::int8_t (&motor_limit)[N]) {
-  for (int i = 0; i < N; ++i) {
-    const int upper = t.coeff(i) >= limits.at_hi.coeff(i) ? 1 : 0;
-    const int lower = t.coeff(i) <= limits.at_lo.coeff(i) ? 1 : 0;
-    motor_limit[i] = static_cast<std::int8_t>(upper - lower + (upper & lower));
+#if defined(__SSE2__)
+  if constexpr (N % 8 == 0) {
+    // Eight motors per step straight from the compare masks (-1 or 0 per lane): lower and
+    // not upper gives -1, minus upper adds +1, i.e. the loop below; then two saturating
+    // packs and one 8-byte store, with no round trip of the codes through memory.
+    for (int b = 0; b < N; b += 8) {
+      __m128i codes[2];
+      for (int h = 0; h < 2; ++h) {
+        const int i = b + 4 * h;
+        const __m128 ti = _mm_loadu_ps(t + i);
+        const __m128i upper = _mm_castps_si128(_mm_cmpge_ps(ti, _mm_loadu_ps(limits.at_hi + i)));
+        const __m128i lower = _mm_castps_si128(_mm_cmple_ps(ti, _mm_loadu_ps(limits.at_lo + i)));
+        codes[h] = _mm_sub_epi32(_mm_andnot_si128(upper, lower), upper);
+      }
+      const __m128i words = _mm_packs_epi32(codes[0], codes[1]);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(motor_limit + b),
+                       _mm_packs_epi16(words, words));
+    }
+    return;
   }
+#endif
+  alignas(16) std::int32_t code[N];
+  for (int i = 0; i < N; ++i) {
+    const std::int32_t upper = t[i] >= limits.at_hi[i] ? 1 : 0;
+    const std::int32_t lower = t[i] <= limits.at_lo[i] ? 1 : 0;
+    code[i] = upper - lower + (upper & lower);
+  }
+  narrow_codes(code, motor_limit);
 }
 
 }  // namespace mixer

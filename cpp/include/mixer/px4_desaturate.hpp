@@ -4,135 +4,198 @@
 // (section 3.1, ControlAllocationSequentialDesaturation), which differs only in the two
 // settings make_px4_column() and px4_yaw_limit() take. Motor outputs are normalized thrust.
 // Limits here are output_min / output_max (0, 1 as PX4 has them); idle and stopped motors
-// enter only through the final clip, done by the caller. All steps are coefficient-wise
-// and branch-free per motor (vectors.hpp), so saturation patterns cost no mispredictions.
+// enter only through the final clip, done by the caller. All steps are plain loops over
+// the motors (vectorized by GCC at -O2, clip.hpp), branch-free per motor; each step has one
+// data-dependent branch (desaturate()). The arithmetic is PX4's, float for float
+// (divisions included).
 #pragma once
 
 #include <cfloat>
 #include <cmath>
-#include <initializer_list>
+#include <cstdint>
 
+#include "mixer/clip.hpp"
 #include "mixer/tables.hpp"
 #include "mixer/types.hpp"
 #include "mixer/vectors.hpp"
 
 namespace mixer {
 
-// gain() skips motors whose column entry is below this in magnitude: px4, and px4-ca
+// |v_i| below this is skipped by the gain computation: FLT_EPSILON for px4, and px4-ca
 // (weak actuators would make large gains; section 3.1).
 inline constexpr float kPx4MinEntry = FLT_EPSILON;
 inline constexpr float kPx4CaMinEntry = 0.2f;
 
-// One mix column prepared for desaturation (dim N): the skipped motors divide by 1 and
-// are multiplied by 0 instead, so that the loops stay branch-free.
+// One mix column prepared for desaturation (dim N), with the gain bounds of the steps that
+// use it. For a usable motor (|v_i| >= min_entry) PX4's gain term is (lo - x) / v when x is
+// below lo and (hi - x) / v when above hi, else none. With v > 0 the first is positive and
+// the second negative, with v < 0 the other way round; and when x is inside [lo, hi], (lo -
+// x) / v and (hi - x) / v have the sign that min(0, ...) or max(0, ...) ignores. So
+// k_max = max(0, (up_i - x_i) / v_i...) and k_min = min(0, (down_i - x_i) / v_i...) with
+// up = lo, down = hi for v > 0 (up = hi, down = lo for v < 0) give exactly PX4's floats, with
+// one subtraction and one division per term and no select in the loop. A skipped motor gets
+// up = -FLT_MAX, down = FLT_MAX and divisor 1: its terms have the ignored signs.
 template <int N>
 struct Px4Column {
-  MotorVector<N> v;       // the mix column
-  MotorVector<N> safe;    // v_i, or 1 where |v_i| < min_entry
-  MotorVector<N> usable;  // 1 where |v_i| >= min_entry, else 0
+  alignas(16) float v[N];         // the mix column
+  alignas(16) float safe[N];      // v_i, or 1 where skipped (the divisor)
+  alignas(16) float up[N];        // the bound whose excess raises the gain (see above)
+  alignas(16) float down[N];      // the bound whose excess lowers it
+  alignas(16) float up_yaw[N];    // the same with mix_yaw's raised upper limit
+  alignas(16) float down_yaw[N];  // (px4_yaw_limit)
 };
 
-// min_entry: kPx4MinEntry or kPx4CaMinEntry.
-template <int N>
-Px4Column<N> make_px4_column(const MotorVector<N>& v, float min_entry) {
-  const auto usable = v.abs() >= min_entry;
-  return {v, usable.select(v, 1.0f), usable.select(MotorVector<N>::Ones(), 0.0f)};
-}
-
-// mix_yaw's raised upper limit, dim N: hi + headroom (px4) or hi + headroom (hi - lo)
+// mix_yaw's raised upper limit of one motor: hi + headroom (px4) or hi + headroom (hi - lo)
 // (px4-ca: a share of the output range). lo, hi: output_min, output_max.
-template <int N>
-MotorVector<N> px4_yaw_limit(const MotorVector<N>& lo, const MotorVector<N>& hi,
-                             float headroom, bool control_allocator) {
-  return control_allocator ? MotorVector<N>(hi + headroom * (hi - lo))
-                           : MotorVector<N>(hi + headroom);
+inline float px4_yaw_limit(float lo, float hi, float headroom, bool control_allocator) {
+  return control_allocator ? hi + headroom * (hi - lo) : hi + headroom;
 }
 
-// Columns by Axis value; nullptr where the table lacks the axis (a zero column, which
-// adds and desaturates nothing).
+// v: the mix column, lo, hi: output_min, output_max (dim N); min_entry: kPx4MinEntry or
+// kPx4CaMinEntry.
+template <int N>
+Px4Column<N> make_px4_column(const float (&v)[N], const float (&lo)[N], const float (&hi)[N],
+                             float min_entry, float headroom, bool control_allocator) {
+  Px4Column<N> column;
+  for (int i = 0; i < N; ++i) {
+    const bool usable = std::fabs(v[i]) >= min_entry;
+    const bool positive = v[i] > 0.0f;
+    const float hi_yaw = px4_yaw_limit(lo[i], hi[i], headroom, control_allocator);
+    column.v[i] = v[i];
+    column.safe[i] = usable ? v[i] : 1.0f;
+    column.up[i] = !usable ? -FLT_MAX : (positive ? lo[i] : hi[i]);
+    column.down[i] = !usable ? FLT_MAX : (positive ? hi[i] : lo[i]);
+    column.up_yaw[i] = !usable ? -FLT_MAX : (positive ? lo[i] : hi_yaw);
+    column.down_yaw[i] = !usable ? FLT_MAX : (positive ? hi_yaw : lo[i]);
+  }
+  return column;
+}
+
+// compute_desaturation_gain: min(0, k...) + max(0, k...) over the usable motors' terms k
+// (Px4Column). The minimum and maximum are kept in four lanes (one SSE register) and
+// reduced at the end: min and max are exact, so the order does not matter.
+template <int N>
+MIXER_INLINE float desaturation_gain(const float (&v_safe)[N], const float (&x)[N],
+                                     const float (&up)[N], const float (&down)[N]) {
+  constexpr int kBlocks = N / 4;
+  alignas(16) float k_lo[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  alignas(16) float k_hi[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (int b = 0; b < kBlocks; ++b) {
+    for (int l = 0; l < 4; ++l) {
+      const int i = 4 * b + l;
+      const float raise = (up[i] - x[i]) / v_safe[i];
+      const float lower = (down[i] - x[i]) / v_safe[i];
+      k_hi[l] = raise > k_hi[l] ? raise : k_hi[l];
+      k_lo[l] = lower < k_lo[l] ? lower : k_lo[l];
+    }
+  }
+  for (int i = 4 * kBlocks; i < N; ++i) {
+    const float raise = (up[i] - x[i]) / v_safe[i];
+    const float lower = (down[i] - x[i]) / v_safe[i];
+    k_hi[i % 4] = raise > k_hi[i % 4] ? raise : k_hi[i % 4];
+    k_lo[i % 4] = lower < k_lo[i % 4] ? lower : k_lo[i % 4];
+  }
+  const float lo01 = k_lo[0] < k_lo[1] ? k_lo[0] : k_lo[1];
+  const float lo23 = k_lo[2] < k_lo[3] ? k_lo[2] : k_lo[3];
+  const float hi01 = k_hi[0] > k_hi[1] ? k_hi[0] : k_hi[1];
+  const float hi23 = k_hi[2] > k_hi[3] ? k_hi[2] : k_hi[3];
+  return (lo01 < lo23 ? lo01 : lo23) + (hi01 > hi23 ? hi01 : hi23);
+}
+
+// x += k v, dim N.
+template <int N>
+MIXER_INLINE void add_scaled(float (&x)[N], const float (&v)[N], float k) {
+  for (int i = 0; i < N; ++i) {
+    x[i] += k * v[i];
+  }
+}
+
+// minimize_saturation: x += k1 v, then x += (k2 = half the remaining gain) v, which
+// balances the saturation when max(x) - min(x) exceeds hi - lo. kReduceOnly: leave x
+// unchanged if k1 > 0. k1 = 0 means x stays and so k2 = 0 too: skipped. (This one branch
+// per step stays: skipping the second gain shortens the dependent chain, which costs more
+// than the occasional misprediction.) kYaw: the bounds with mix_yaw's raised upper limit.
+template <bool kReduceOnly, bool kYaw, int N>
+MIXER_INLINE void desaturate(const Px4Column<N>& column, float (&x)[N]) {
+  const float(&up)[N] = kYaw ? column.up_yaw : column.up;
+  const float(&down)[N] = kYaw ? column.down_yaw : column.down;
+  const float k1 = desaturation_gain(column.safe, x, up, down);
+  if (k1 == 0.0f || (kReduceOnly && k1 > 0.0f)) {
+    return;
+  }
+  add_scaled(x, column.v, k1);
+  const float k2 = 0.5f * desaturation_gain(column.safe, x, up, down);
+  add_scaled(x, column.v, k2);
+}
+
+// The prepared columns (table order) by Axis value; nullptr where the table lacks the axis
+// (a zero column, which adds and desaturates nothing).
 template <int N>
 struct Px4Columns {
   const Px4Column<N>* column[kMaxAxes];
 };
 
-// Per-motor limits of the desaturation, dim N: lo, hi; hi_yaw = hi + yaw_headroom.
+// x += d col(a), and desaturate(col(a), ...), for an axis the table may lack (nullptr).
 template <int N>
-struct Px4Limits {
-  MotorVector<N> lo;
-  MotorVector<N> hi;
-  MotorVector<N> hi_yaw;
-};
-
-// compute_desaturation_gain: over usable motors, k = (lo - x) / v below lo, (hi - x) / v
-// above hi; returns min(0, k...) + max(0, k...). With lo <= hi at most one of the two
-// excesses is nonzero, so `excess` is PX4's numerator exactly.
-template <int N>
-MIXER_INLINE float desaturation_gain(const Px4Column<N>& v, const MotorVector<N>& x,
-                                     const MotorVector<N>& lo, const MotorVector<N>& hi) {
-  const MotorVector<N> excess = (lo - x).max(0.0f) + (hi - x).min(0.0f);
-  float k_min = 0.0f;
-  float k_max = 0.0f;
-  min_max_with_zero<N>(excess / v.safe * v.usable, k_min, k_max);
-  return k_min + k_max;
-}
-
-// minimize_saturation: x += k1 v, then x += (k2 = half the remaining gain) v, which
-// balances the saturation when max(x) - min(x) exceeds hi - lo. reduce_only: leave x
-// unchanged if k1 > 0. k1 = 0 means nothing is saturated, so k2 = 0 too: skipped.
-template <int N>
-void desaturate(const Px4Column<N>* v, MotorVector<N>& x, const MotorVector<N>& lo,
-                const MotorVector<N>& hi, bool reduce_only) {
-  if (v == nullptr) {
-    return;
-  }
-  const float k1 = desaturation_gain(*v, x, lo, hi);
-  if (k1 == 0.0f || (reduce_only && k1 > 0.0f)) {
-    return;
-  }
-  x += k1 * v->v;
-  const float k2 = 0.5f * desaturation_gain(*v, x, lo, hi);
-  x += k2 * v->v;
-}
-
-template <int N>
-void add_scaled(MotorVector<N>& x, const Px4Column<N>* v, float k) {
-  if (v != nullptr) {
-    x += k * v->v;
+MIXER_INLINE void add_axis(float (&x)[N], const Px4Column<N>* column, float demand) {
+  if (column != nullptr) {
+    add_scaled(x, column->v, demand);
   }
 }
 
-// demand: dim kMaxAxes, by Axis value (0 for absent axes), command units. Returns x, dim N.
+template <bool kReduceOnly, int N>
+MIXER_INLINE void desaturate_axis(const Px4Column<N>* column, float (&x)[N]) {
+  if (column != nullptr) {
+    desaturate<kReduceOnly, false>(*column, x);
+  }
+}
+
+// columns: by Axis value; demand: dim kMaxAxes, by Axis value (0 for absent axes), command
+// units. x: dim N, normalized thrust. The work is done on a local copy, which the compiler
+// knows aliases nothing (so that every loop vectorizes without a runtime check).
 template <int N>
-MotorVector<N> px4_mix(const Px4Columns<N>& columns, const float (&demand)[kMaxAxes],
-                       Airmode airmode, const Px4Limits<N>& limits) {
+MIXER_INLINE void px4_mix(const Px4Columns<N>& columns, const float (&demand)[kMaxAxes],
+                          Airmode airmode, float (&out)[N]) {
   static_assert(N >= 1 && N <= kMaxRotors, "rotor count must be in [1, 16]");
-  const auto col = [&columns](Axis a) { return columns.column[static_cast<int>(a)]; };
-  const auto d = [&demand](Axis a) { return demand[static_cast<int>(a)]; };
-  MotorVector<N> x = MotorVector<N>::Zero();
-  for (const Axis a : {Axis::Roll, Axis::Pitch, Axis::ForceX, Axis::ForceY, Axis::Thrust}) {
-    add_scaled(x, col(a), d(a));
+  const Px4Column<N>* const roll = columns.column[static_cast<int>(Axis::Roll)];
+  const Px4Column<N>* const pitch = columns.column[static_cast<int>(Axis::Pitch)];
+  const Px4Column<N>* const yaw = columns.column[static_cast<int>(Axis::Yaw)];
+  const Px4Column<N>* const fx = columns.column[static_cast<int>(Axis::ForceX)];
+  const Px4Column<N>* const fy = columns.column[static_cast<int>(Axis::ForceY)];
+  const Px4Column<N>* const thrust = columns.column[static_cast<int>(Axis::Thrust)];
+  alignas(16) float x[N];
+  for (int i = 0; i < N; ++i) {
+    x[i] = 0.0f;
   }
-  const MotorVector<N>& lo = limits.lo;
-  const MotorVector<N>& hi = limits.hi;
+  add_axis(x, roll, demand[static_cast<int>(Axis::Roll)]);
+  add_axis(x, pitch, demand[static_cast<int>(Axis::Pitch)]);
+  add_axis(x, fx, demand[static_cast<int>(Axis::ForceX)]);
+  add_axis(x, fy, demand[static_cast<int>(Axis::ForceY)]);
+  add_axis(x, thrust, demand[static_cast<int>(Axis::Thrust)]);
   if (airmode == Airmode::RollPitchYaw) {
-    add_scaled(x, col(Axis::Yaw), d(Axis::Yaw));
-    desaturate(col(Axis::Thrust), x, lo, hi, false);
-    desaturate(col(Axis::Yaw), x, lo, hi, false);
-    return x;
-  }
-  if (airmode == Airmode::RollPitch) {
-    desaturate(col(Axis::Thrust), x, lo, hi, false);
+    add_axis(x, yaw, demand[static_cast<int>(Axis::Yaw)]);
+    desaturate_axis<false>(thrust, x);
+    desaturate_axis<false>(yaw, x);
   } else {
-    desaturate(col(Axis::Thrust), x, lo, hi, true);
-    for (const Axis a : {Axis::Roll, Axis::Pitch, Axis::ForceX, Axis::ForceY}) {
-      desaturate(col(a), x, lo, hi, false);
+    if (airmode == Airmode::RollPitch) {
+      desaturate_axis<false>(thrust, x);
+    } else {
+      desaturate_axis<true>(thrust, x);
+      desaturate_axis<false>(roll, x);
+      desaturate_axis<false>(pitch, x);
+      desaturate_axis<false>(fx, x);
+      desaturate_axis<false>(fy, x);
     }
+    // mix_yaw: yaw may use yaw_headroom above hi, then thrust is reduced (never raised).
+    add_axis(x, yaw, demand[static_cast<int>(Axis::Yaw)]);
+    if (yaw != nullptr) {
+      desaturate<false, true>(*yaw, x);
+    }
+    desaturate_axis<true>(thrust, x);
   }
-  // mix_yaw: yaw may use yaw_headroom above hi, then thrust is reduced (never raised).
-  add_scaled(x, col(Axis::Yaw), d(Axis::Yaw));
-  desaturate(col(Axis::Yaw), x, lo, limits.hi_yaw, false);
-  desaturate(col(Axis::Thrust), x, lo, hi, true);
-  return x;
+  for (int i = 0; i < N; ++i) {
+    out[i] = x[i];
+  }
 }
 
 }  // namespace mixer

@@ -19,6 +19,22 @@ template <int M>
 MIXER_INLINE std::uint32_t sanitize_command(const float (&command)[M], const float (&lower)[M],
                                             float (&sanitized)[M], float (&demand)[M]) {
   static_assert(M >= 1 && M <= kMaxAxes, "axis count must be in [1, 6]");
+#if defined(__SSE2__)
+  if constexpr (M == 4) {
+    // The loop below on one SSE register: the same bit test and the same max-then-min
+    // clamp (maxps and minps are exactly `a > b ? a : b` and `a < b ? a : b`), with the
+    // flag from one movmskps (GCC's vectorized loop ORs the lanes with shifts and uses a
+    // compare-and-blend for the min).
+    const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(command));
+    const __m128i exponent = _mm_set1_epi32(0x7f800000);
+    const __m128i non_finite = _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent);
+    const __m128 clean = _mm_castsi128_ps(_mm_andnot_si128(non_finite, bits));
+    _mm_storeu_ps(sanitized, clean);
+    const __m128 raised = _mm_max_ps(clean, _mm_loadu_ps(lower));
+    _mm_storeu_ps(demand, _mm_min_ps(raised, _mm_set1_ps(1.0f)));
+    return _mm_movemask_ps(_mm_castsi128_ps(non_finite)) != 0 ? kFlagInputInvalid : 0u;
+  }
+#endif
   std::uint32_t invalid = 0u;
   for (int j = 0; j < M; ++j) {
     // On the bit pattern, branch-free: a non-finite entry (exponent all ones) becomes +0.

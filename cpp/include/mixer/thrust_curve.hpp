@@ -19,8 +19,10 @@ inline float thrust_from_command(float y, float f) {
 inline float command_from_thrust(float t, float f) {
   const float linear = 1.0f - f;
   const float denominator = linear + std::sqrt(linear * linear + 4.0f * f * std::fabs(t));
-  // The denominator is 0 only for f = 1 and t = 0, where y = 0.
-  return denominator > 0.0f ? 2.0f * t / denominator : 0.0f;
+  // The denominator is 0 only for f = 1 and t = 0, where y = 0. In float32 the quotient
+  // can round to 1 + 1 ulp at |t| = 1 (f = 0.382 does): commands are clamped to [-1, 1].
+  const float y = denominator > 0.0f ? 2.0f * t / denominator : 0.0f;
+  return y > 1.0f ? 1.0f : (y < -1.0f ? -1.0f : y);
 }
 
 }  // namespace mixer

@@ -1,10 +1,19 @@
-// Fixed-size Eigen types of the mixing arithmetic: motor vectors (dim N) and command
-// vectors (dim M), float32. Eigen turns their coefficient-wise operations into SIMD where
-// the target has it (SSE, NEON) and into plain scalar loops where it has not (Cortex-M),
-// with no heap. The API structs (tables, state, result) stay plain arrays; these map them.
+// Shared helpers of the mixing loops. The hot path works on plain float arrays of dim N
+// (motors) and M (axes), with loops that GCC's -O2 vectorizer turns into SSE code and that
+// stay plain scalar loops where the target has no SIMD (Cortex-M); a few steps that the
+// vectorizer does badly (int32 -> int8 narrowing, broadcasts, lane reductions) have an SSE2
+// version under __SSE2__ next to the portable loop, with the same arithmetic, so the
+// results are the same floats either way. The Eigen aliases below map the API's plain
+// arrays where Eigen is wanted (start-up code, tools).
 #pragma once
 
+#include <cstdint>
+#include <cstring>
+
 #include <Eigen/Core>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "mixer/tables.hpp"
 
@@ -14,6 +23,18 @@
 #define MIXER_INLINE inline __attribute__((always_inline))
 #else
 #define MIXER_INLINE inline
+#endif
+
+// Full unrolling of an outer loop over axes or motor pairs (at most 16 trips), before
+// vectorization: the inner loops, vectorized, then form straight-line SSE code on
+// registers, where GCC's -O2 otherwise keeps the outer loop and passes the vectors through
+// the stack. (Not for the inner loops: unrolled first, those no longer vectorize at -O2.)
+#if defined(__GNUC__) && !defined(__clang__)
+#define MIXER_UNROLL _Pragma("GCC unroll 16")
+#elif defined(__clang__)
+#define MIXER_UNROLL _Pragma("unroll")
+#else
+#define MIXER_UNROLL
 #endif
 
 namespace mixer {
@@ -35,36 +56,29 @@ Eigen::Map<MotorVector<N>> as_vector(float (&values)[N]) {
   return Eigen::Map<MotorVector<N>>(values);
 }
 
-// min(0, v...) and max(0, v...) over dim N: four lanes at a time, then the remainder and
-// the four lanes one by one (Eigen's minCoeff() reduces through memory at -O2).
+// out_i = code_i (each in [-128, 127]; the mixer's codes are -1..2), dim N. With SSE2, eight
+// codes at a time with two saturating packs and one 8-byte store: GCC's -O2 vectorizer
+// narrows int32 to int8 through a dozen shuffles, or byte by byte.
 template <int N>
-MIXER_INLINE void min_max_with_zero(const MotorVector<N>& v, float& v_min, float& v_max) {
-  constexpr int kBlocks = N / 4;
-  float lo[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  float hi[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  if constexpr (kBlocks > 0) {
-    Eigen::Array4f block_min = v.template segment<4>(0).min(0.0f);
-    Eigen::Array4f block_max = v.template segment<4>(0).max(0.0f);
-    for (int b = 1; b < kBlocks; ++b) {
-      block_min = block_min.min(v.template segment<4>(4 * b));
-      block_max = block_max.max(v.template segment<4>(4 * b));
-    }
-    for (int l = 0; l < 4; ++l) {
-      lo[l] = block_min.coeff(l);
-      hi[l] = block_max.coeff(l);
-    }
+MIXER_INLINE void narrow_codes(const std::int32_t (&code)[N], std::int8_t (&out)[N]) {
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 8 <= N; i += 8) {
+    const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(code + i));
+    const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(code + i + 4));
+    const __m128i words = _mm_packs_epi32(lo, hi);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + i), _mm_packs_epi16(words, words));
   }
-  for (int i = 4 * kBlocks; i < N; ++i) {
-    const float c = v.coeff(i);
-    lo[i % 4] = c < lo[i % 4] ? c : lo[i % 4];
-    hi[i % 4] = c > hi[i % 4] ? c : hi[i % 4];
+  for (; i + 4 <= N; i += 4) {
+    const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(code + i));
+    const __m128i words = _mm_packs_epi32(lo, lo);
+    const std::int32_t bytes = _mm_cvtsi128_si32(_mm_packs_epi16(words, words));
+    std::memcpy(out + i, &bytes, sizeof bytes);
   }
-  const float lo01 = lo[0] < lo[1] ? lo[0] : lo[1];
-  const float lo23 = lo[2] < lo[3] ? lo[2] : lo[3];
-  const float hi01 = hi[0] > hi[1] ? hi[0] : hi[1];
-  const float hi23 = hi[2] > hi[3] ? hi[2] : hi[3];
-  v_min = lo01 < lo23 ? lo01 : lo23;
-  v_max = hi01 > hi23 ? hi01 : hi23;
+#endif
+  for (; i < N; ++i) {
+    out[i] = static_cast<std::int8_t>(code[i]);
+  }
 }
 
 }  // namespace mixer
