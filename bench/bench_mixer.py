@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mixer_py import _core
+from mixer_py import load_airframe, mixer_tables
+from mixer_py.mixing import MixerSettings, cpp_mixer
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCE = ROOT / "bench" / "bench_mixer_cpp.cpp"
@@ -40,24 +41,11 @@ def run_cpp(cxx: str) -> list[tuple[str, str, int, float, float]]:
     return rows
 
 
-def octo_flat() -> tuple[np.ndarray, np.ndarray]:
-    """Flat octorotor, native normalization (docs/mixer.md section 1), as in the C++ bench."""
-    chi = np.deg2rad(22.5 + 45.0 * np.arange(8))
-    spin = np.where(np.arange(8) % 2 == 0, 1.0, -1.0)
-    e_phys = np.vstack([np.sin(chi), -np.cos(chi), 0.05 * spin, np.ones(8)])
-    mix_phys = np.linalg.pinv(e_phys)
-    s_rp = 0.5 / np.abs(mix_phys[:, :2]).max()
-    scales = np.array([s_rp, s_rp, 0.5 / np.abs(mix_phys[:, 2]).max(), 1 / mix_phys[:, 3].max()])
-    return mix_phys * scales, e_phys / scales[:, None]
-
-
 def python_batch(k: int, repeats: int = 7) -> tuple[float, float]:
-    """Median mixes per second of mix_batch for float32 and float64 commands."""
-    mix, effectiveness = octo_flat()
-    mixer = _core.Mixer(
-        ["roll", "pitch", "yaw", "thrust"], mix, effectiveness, np.zeros(8), np.ones(8)
-    )
-    mixer.algorithm = "clip"
+    """Median mixes per second of mix_batch for float32 and float64 commands, on the
+    tables of airframes/octa_x.toml (the product's own path: airframe -> tables -> mixer)."""
+    tables = mixer_tables(load_airframe(ROOT / "airframes" / "octa_x.toml"))
+    mixer = cpp_mixer(tables, MixerSettings("clip"))
     rng = np.random.default_rng(0)
     commands = rng.uniform(-0.6, 0.6, size=(k, 4))
     commands[:, 3] = rng.uniform(0.1, 0.9, size=k)
