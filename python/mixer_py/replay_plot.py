@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .plotting import pyplot
 from .px4_log import LoggedMix
 from .replay import ReplayResult, compared_rows
 
@@ -14,10 +15,7 @@ from .replay import ReplayResult, compared_rows
 def plot_replay(
     log: LoggedMix, result: ReplayResult, rotor_names: Sequence[str], path: str | Path
 ) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
+    plt = pyplot()
 
     rows = compared_rows(log)
     seconds = (log.timestamps_us[rows] - log.timestamps_us[rows][0]) * 1e-6

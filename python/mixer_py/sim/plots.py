@@ -12,15 +12,13 @@ from typing import Any
 
 import numpy as np
 
+from ..plotting import pyplot as load_pyplot
 from .loop import ClosedLoopResult
 
 
 def plot_run(result: ClosedLoopResult, path: str | Path) -> None:
     """Write the figure of `result` to `path` (PNG; OSError if it cannot be written)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot
+    pyplot = load_pyplot()
 
     figure, axes = pyplot.subplots(4, 1, figsize=(9.0, 10.0), sharex=True)
     try:
