@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include <Eigen/Core>
 
@@ -29,6 +30,14 @@
 #include "mixer/tables.hpp"
 #include "mixer/types.hpp"
 #include "mixer/vectors.hpp"
+
+// The general cycle stays a call of its own: inlined into mix(), its register saves and
+// stack frame would be paid by the common clip cycle too.
+#if defined(__GNUC__) || defined(__clang__)
+#define MIXER_NOINLINE __attribute__((noinline))
+#else
+#define MIXER_NOINLINE
+#endif
 
 namespace mixer {
 
@@ -64,6 +73,8 @@ class Mixer {
     // f = 0: the thrust model is the identity, and both of its passes are skipped.
     nonlinear_ = config_.thrust_model_factor > 0.0f;
     slew_on_ = config_.slew_rate > 0.0f;
+    // One test per cycle for the register-only clip cycle (see mix()).
+    plain_clip_ = config_.algorithm == Algorithm::Clip && !nonlinear_ && !slew_on_;
     const bool control_allocator = config_.algorithm == Algorithm::Px4Ca;
     const float min_entry = control_allocator ? kPx4CaMinEntry : kPx4MinEntry;
     for (int j = 0; j < M; ++j) {
@@ -80,6 +91,30 @@ class Mixer {
   // dt: s since the previous cycle (slew limiting), finite and >= 0; state: updated.
   void mix(MixerState<N>& state, const float (&command)[M], float dt,
            MixResult<N, M>& result) const {
+#if defined(__SSE2__)
+    if constexpr (M == 4 && N % 4 == 0) {
+      // The common cycle (clip, f = 0, no slew, no stopped motor, valid dt) with y kept in
+      // registers from the clamp to the last store: the general path writes y to the stack
+      // and reloads it for every step. Same operations in the same order per element. Any
+      // other cycle goes to mix_general, out of line, so that this one saves no registers.
+      if (plain_clip_ && is_finite(dt) && dt >= 0.0f && !any_stopped(state.stopped)) {
+        alignas(16) float sanitized[M];
+        alignas(16) float demand[M];
+        const std::uint32_t flags =
+            config_flags_ | sanitize_command(command, index_.lower, sanitized, demand);
+        clip_cycle(state, sanitized, demand, result);
+        result.flags = flags;
+        return;
+      }
+    }
+#endif
+    mix_general(state, command, dt, result);
+  }
+
+ private:
+  // Every cycle, with the portable loops (dt checked here: MIXER_ENSURE).
+  MIXER_NOINLINE void mix_general(MixerState<N>& state, const float (&command)[M], float dt,
+                                  MixResult<N, M>& result) const {
     alignas(16) float sanitized[M];
     alignas(16) float demand[M];
     std::uint32_t flags = config_flags_;
@@ -114,7 +149,6 @@ class Mixer {
     result.flags = flags;
   }
 
- private:
   // Sections 3 and 4.1: the algorithm, the clip to [lo, hi] (normalized thrust), then the
   // motor commands y.
   MIXER_INLINE void commands(const float (&demand)[M], const float (&lo)[N],
@@ -136,6 +170,90 @@ class Mixer {
       commands_from_thrust(y, limits_, config_.thrust_model_factor);
     }
   }
+
+#if defined(__SSE2__)
+  // mix() with clip, f = 0 (thrust = y), no slew and no stopped motor, for M == 4 and N a
+  // multiple of 4: clip_mix, the state and output stores, motor_limit_codes and
+  // allocation_feedback on SSE registers, each with the arithmetic of its portable loop.
+  MIXER_INLINE void clip_cycle(MixerState<N>& state, const float (&sanitized)[M],
+                               const float (&demand)[M], MixResult<N, M>& result) const {
+    constexpr int kBlocks = N / 4;
+    // At least one slot: an explicit instantiation compiles this for any N (never called
+    // unless N % 4 == 0), and a zero-size array is ill-formed.
+    constexpr int kSlots = kBlocks > 0 ? kBlocks : 1;
+    const __m128 d = _mm_loadu_ps(demand);
+    const __m128 d0 = _mm_shuffle_ps(d, d, 0x00);
+    const __m128 d1 = _mm_shuffle_ps(d, d, 0x55);
+    const __m128 d2 = _mm_shuffle_ps(d, d, 0xaa);
+    const __m128 d3 = _mm_shuffle_ps(d, d, 0xff);
+    __m128 y[kSlots];
+    __m128i codes[kSlots];
+    MIXER_UNROLL  // unrolled, y and the codes stay in registers (a loop spills them)
+    for (int b = 0; b < kBlocks; ++b) {
+      const int i = 4 * b;
+      // clip_mix: the sum over the axes in table order, then max-then-min (maxps/minps are
+      // exactly clamp_value's `a > b ? a : b` and `a < b ? a : b`, NaN -> lo included).
+      __m128 sum = _mm_mul_ps(_mm_load_ps(mix_columns_[0] + i), d0);
+      sum = _mm_add_ps(sum, _mm_mul_ps(_mm_load_ps(mix_columns_[1] + i), d1));
+      sum = _mm_add_ps(sum, _mm_mul_ps(_mm_load_ps(mix_columns_[2] + i), d2));
+      sum = _mm_add_ps(sum, _mm_mul_ps(_mm_load_ps(mix_columns_[3] + i), d3));
+      const __m128 yb =
+          _mm_min_ps(_mm_max_ps(sum, _mm_load_ps(limits_.lo + i)), _mm_load_ps(limits_.hi + i));
+      y[b] = yb;
+      _mm_storeu_ps(state.previous + i, yb);
+      _mm_storeu_ps(result.outputs + i, yb);
+      _mm_storeu_ps(result.thrust + i, yb);
+      // motor_limit_codes (its SSE2 form): -1 at lo, +1 at hi (+1 when both).
+      const __m128i upper = _mm_castps_si128(_mm_cmpge_ps(yb, _mm_load_ps(limits_.at_hi + i)));
+      const __m128i lower = _mm_castps_si128(_mm_cmple_ps(yb, _mm_load_ps(limits_.at_lo + i)));
+      codes[b] = _mm_sub_epi32(_mm_andnot_si128(upper, lower), upper);
+    }
+    state.initialised = true;
+    int b = 0;
+    MIXER_UNROLL
+    for (; b + 2 <= kBlocks; b += 2) {
+      const __m128i words = _mm_packs_epi32(codes[b], codes[b + 1]);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(result.motor_limit + 4 * b),
+                       _mm_packs_epi16(words, words));
+    }
+    if (b < kBlocks) {
+      const __m128i words = _mm_packs_epi32(codes[b], codes[b]);
+      const std::int32_t bytes = _mm_cvtsi128_si32(_mm_packs_epi16(words, words));
+      std::memcpy(result.motor_limit + 4 * b, &bytes, sizeof bytes);
+    }
+    // allocation_feedback: effectiveness_times' even and odd partial sums in its order,
+    // then the saturation codes as `above - below` from the compare masks.
+    __m128 even = _mm_setzero_ps();
+    __m128 odd = _mm_setzero_ps();
+    MIXER_UNROLL
+    for (int k = 0; k < kBlocks; ++k) {
+      const int i = 4 * k;
+      const __m128 t = y[k];
+      const __m128 p0 = _mm_mul_ps(_mm_load_ps(effectiveness_columns_[i]), _mm_shuffle_ps(t, t, 0x00));
+      const __m128 p1 =
+          _mm_mul_ps(_mm_load_ps(effectiveness_columns_[i + 1]), _mm_shuffle_ps(t, t, 0x55));
+      const __m128 p2 =
+          _mm_mul_ps(_mm_load_ps(effectiveness_columns_[i + 2]), _mm_shuffle_ps(t, t, 0xaa));
+      const __m128 p3 =
+          _mm_mul_ps(_mm_load_ps(effectiveness_columns_[i + 3]), _mm_shuffle_ps(t, t, 0xff));
+      even = _mm_add_ps(k == 0 ? p0 : _mm_add_ps(even, p0), p2);
+      odd = _mm_add_ps(k == 0 ? p1 : _mm_add_ps(odd, p1), p3);
+    }
+    const __m128 achieved = _mm_add_ps(even, odd);
+    _mm_storeu_ps(result.achieved, achieved);
+    _mm_storeu_ps(result.unallocated, _mm_sub_ps(d, achieved));
+    const __m128 s = _mm_loadu_ps(sanitized);
+    const __m128 tol = _mm_set1_ps(kSaturationTolerance);
+    const __m128i above =
+        _mm_castps_si128(_mm_cmpgt_ps(s, _mm_add_ps(achieved, tol)));
+    const __m128i below =
+        _mm_castps_si128(_mm_cmplt_ps(s, _mm_sub_ps(achieved, tol)));
+    const __m128i code = _mm_sub_epi32(below, above);  // masks are -1: above - below
+    const __m128i words = _mm_packs_epi32(code, code);
+    const std::int32_t bytes = _mm_cvtsi128_si32(_mm_packs_epi16(words, words));
+    std::memcpy(result.saturation, &bytes, sizeof bytes);
+  }
+#endif
 
   // Motor commands returned by value (dim N), so that the caller's y never reaches a call.
   struct Commands {
@@ -215,6 +333,7 @@ class Mixer {
   MixerConfig config_;
   bool nonlinear_ = false;  // thrust_model_factor > 0
   bool slew_on_ = false;    // slew_rate > 0
+  bool plain_clip_ = false;  // clip, f = 0 and no slew: mix() may take clip_cycle()
   std::uint32_t tables_flags_ = 0u;
   std::uint32_t config_flags_ = 0u;
 };
