@@ -13,6 +13,7 @@ import statistics
 import time
 from dataclasses import replace
 
+from mixer_py.mixing import ALGORITHMS
 from mixer_py.sim.loop import ExitStatus, run_closed_loop
 from mixer_py.sim.scenarios import scenario
 
@@ -23,7 +24,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="hover")
     parser.add_argument("--airframe", default=None, help="airframe file (the scenario's own)")
-    parser.add_argument("--algorithm", default="px4", choices=("clip", "px4"))
+    parser.add_argument("--algorithm", default="px4", choices=ALGORITHMS)
     parser.add_argument("--duration", type=float, default=10.0, help="simulated s (10)")
     parser.add_argument("--runs", type=int, default=5)
     args = parser.parse_args()

@@ -5,13 +5,35 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 from hypothesis import settings
 
 REPO = Path(__file__).resolve().parents[1]
 AIRFRAMES = REPO / "airframes"
 PX4_GEOMETRIES = REPO.parent / "shared" / "reference" / "px4-geometries"
+
+# PX4's compiled legacy quad_x table (_config_quad_x in the firmware): the oracle the
+# mixer tests compare against. Rows front_right, rear_left, front_left, rear_right;
+# columns roll, pitch, yaw, thrust (frd).
+_R = 0.707107
+PX4_QUAD_X_MIX = np.array(
+    [[-_R, _R, 1.0, 1.0], [_R, -_R, 1.0, 1.0], [_R, _R, -1.0, 1.0], [-_R, -_R, -1.0, 1.0]]
+)
+
+
+def px4_quad_x_mixer(**config: object) -> Any:
+    """The C++ mixer on PX4's quad_x table (effectiveness = its pseudo-inverse), with the
+    given properties set (algorithm, airmode, idle, ...)."""
+    from mixer_py import _core
+
+    mixer = _core.Mixer(["roll", "pitch", "yaw", "thrust"], PX4_QUAD_X_MIX,
+                        np.linalg.pinv(PX4_QUAD_X_MIX), np.zeros(4), np.ones(4))  # fmt: skip
+    for name, value in config.items():
+        setattr(mixer, name, value)
+    return mixer
 
 
 @pytest.fixture

@@ -8,24 +8,10 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 
+from conftest import PX4_QUAD_X_MIX, px4_quad_x_mixer
 from mixer_py import _core
 
 AXES6 = ["roll", "pitch", "yaw", "fx", "fy", "thrust"]
-R = 0.707107
-QUAD_MIX = np.array([[-R, R, 1, 1], [R, -R, 1, 1], [R, R, -1, 1], [-R, -R, -1, 1]], dtype=float)
-
-
-def quad(**config: object) -> _core.Mixer:
-    mixer = _core.Mixer(
-        ["roll", "pitch", "yaw", "thrust"],
-        QUAD_MIX,
-        np.linalg.pinv(QUAD_MIX),
-        np.zeros(4),
-        np.ones(4),
-    )
-    for name, value in config.items():
-        setattr(mixer, name, value)
-    return mixer
 
 
 @pytest.mark.parametrize("n", range(1, 13))
@@ -66,8 +52,8 @@ def test_every_size_and_axis_subset_mixes(n: int) -> None:
 def test_bad_tables_raise_value_error(kwargs: dict[str, object], message: str) -> None:
     args: dict[str, object] = {
         "axes": ["roll", "pitch", "yaw", "thrust"],
-        "mix": QUAD_MIX,
-        "effectiveness": np.linalg.pinv(QUAD_MIX),
+        "mix": PX4_QUAD_X_MIX,
+        "effectiveness": np.linalg.pinv(PX4_QUAD_X_MIX),
         "output_min": np.zeros(4),
         "output_max": np.ones(4),
     }
@@ -97,7 +83,7 @@ def test_rotor_count_out_of_range_raises() -> None:
     ],
 )
 def test_bad_config_raises_and_keeps_the_old_value(name: str, value: object, message: str) -> None:
-    mixer = quad()
+    mixer = px4_quad_x_mixer()
     before = getattr(mixer, name)
     with pytest.raises(ValueError, match=message):
         setattr(mixer, name, value)
@@ -105,7 +91,9 @@ def test_bad_config_raises_and_keeps_the_old_value(name: str, value: object, mes
 
 
 def test_config_round_trips_in_float32() -> None:
-    mixer = quad(algorithm="clip", airmode=2, thrust_model_factor=0.3, idle=0.1, slew_rate=7.5)
+    mixer = px4_quad_x_mixer(
+        algorithm="clip", airmode=2, thrust_model_factor=0.3, idle=0.1, slew_rate=7.5
+    )
     assert (mixer.algorithm, mixer.airmode) == ("clip", 2)
     assert mixer.thrust_model_factor == np.float32(0.3) and mixer.idle == np.float32(0.1)
     assert mixer.slew_rate == 7.5 and mixer.yaw_headroom == np.float32(0.15)
@@ -127,33 +115,37 @@ def test_config_round_trips_in_float32() -> None:
 )
 def test_bad_calls_raise_value_error(call: Callable[[_core.Mixer], object], message: str) -> None:
     with pytest.raises(ValueError, match=message):
-        call(quad())
+        call(px4_quad_x_mixer())
 
 
 def test_float64_and_float32_commands_agree_and_huge_values_clamp() -> None:
     rng = np.random.default_rng(0)
     commands = rng.uniform(-1.5, 1.5, size=(500, 4))
-    a = quad().mix_batch(commands)
-    b = quad().mix_batch(commands.astype(np.float32))
-    c = quad().mix_batch(np.asfortranarray(commands.astype(np.float32)))
+    a = px4_quad_x_mixer().mix_batch(commands)
+    b = px4_quad_x_mixer().mix_batch(commands.astype(np.float32))
+    c = px4_quad_x_mixer().mix_batch(np.asfortranarray(commands.astype(np.float32)))
     for x, y in ((a, b), (a, c)):
         for field in x._fields:
             np.testing.assert_array_equal(getattr(x, field), getattr(y, field))
-    huge = quad().mix_one([1e300, 0.0, 0.0, 1e300])  # finite: a clamped demand, not invalid
+    huge = px4_quad_x_mixer().mix_one(
+        [1e300, 0.0, 0.0, 1e300]
+    )  # finite: a clamped demand, not invalid
     assert huge.flags == 0 and huge.saturation[0] == 1
-    np.testing.assert_array_equal(huge.outputs, quad().mix_one([1.0, 0.0, 0.0, 1.0]).outputs)
-    inf = quad().mix_one([np.inf, 0.0, 0.0, 0.5])
+    np.testing.assert_array_equal(
+        huge.outputs, px4_quad_x_mixer().mix_one([1.0, 0.0, 0.0, 1.0]).outputs
+    )
+    inf = px4_quad_x_mixer().mix_one([np.inf, 0.0, 0.0, 0.5])
     assert inf.flags == _core.FLAG_INPUT_INVALID and inf.saturation[0] == 0
 
 
 def test_state_carries_across_calls_and_reset_forgets_it() -> None:
     rng = np.random.default_rng(1)
     commands = rng.uniform(0, 1, size=(400, 4))
-    whole = quad(slew_rate=10.0).mix_batch(commands, 0.004)
-    split = quad(slew_rate=10.0)
+    whole = px4_quad_x_mixer(slew_rate=10.0).mix_batch(commands, 0.004)
+    split = px4_quad_x_mixer(slew_rate=10.0)
     first, second = split.mix_batch(commands[:150], 0.004), split.mix_batch(commands[150:], 0.004)
     np.testing.assert_array_equal(np.vstack([first.outputs, second.outputs]), whole.outputs)
-    one = quad(slew_rate=10.0)
+    one = px4_quad_x_mixer(slew_rate=10.0)
     rows = np.array([one.mix_one(c, 0.004).outputs for c in commands[:20]])
     np.testing.assert_array_equal(rows, whole.outputs[:20])
     split.reset()  # the next cycle is not slew-limited again
@@ -163,7 +155,7 @@ def test_state_carries_across_calls_and_reset_forgets_it() -> None:
 
 
 def test_set_stopped_accepts_bools_and_bit_masks() -> None:
-    mixer = quad()
+    mixer = px4_quad_x_mixer()
     mixer.set_stopped([False, True, False, True])
     assert mixer.stopped == [False, True, False, True]
     mixer.set_stopped(np.array([True, False, False, False]))
@@ -178,17 +170,17 @@ def test_set_stopped_accepts_bools_and_bit_masks() -> None:
 
 
 def test_results_are_named_tuples_of_the_documented_dtypes() -> None:
-    out = quad().mix_batch(np.zeros((3, 4)))
+    out = px4_quad_x_mixer().mix_batch(np.zeros((3, 4)))
     assert isinstance(out, tuple) and out._fields == _core.MixOutput._fields
     dtypes = [np.float32] * 4 + [np.int8, np.int8, np.uint32]
     assert [a.dtype for a in out] == dtypes
     assert [a.shape for a in out] == [(3, 4)] * 6 + [(3,)]
-    empty = quad().mix_batch(np.zeros((0, 4)))
+    empty = px4_quad_x_mixer().mix_batch(np.zeros((0, 4)))
     assert empty.outputs.shape == (0, 4) and empty.flags.shape == (0,)
 
 
 def test_stopping_a_motor_is_immediate_and_not_a_slew_event() -> None:
-    mixer = quad(algorithm="clip", slew_rate=10.0)  # 0.1 per 10 ms cycle
+    mixer = px4_quad_x_mixer(algorithm="clip", slew_rate=10.0)  # 0.1 per 10 ms cycle
     hover = np.array([0.0, 0.0, 0.0, 0.5])
     for _ in range(10):
         settled = mixer.mix_one(hover, 0.01)
@@ -206,7 +198,7 @@ def test_stopping_a_motor_is_immediate_and_not_a_slew_event() -> None:
 def test_a_move_of_exactly_one_slew_step_is_not_limited() -> None:
     # float32: 0.18 - 0.06 == 30 * 0.004 == 0.120000005, but 0.18 - 0.120000005 rounds to
     # 0.060000002: clamping to previous - step would land beside the target and flag a limit.
-    mixer = quad(algorithm="clip", slew_rate=30.0)
+    mixer = px4_quad_x_mixer(algorithm="clip", slew_rate=30.0)
     thrust = np.array([0.06, 0.18, 0.06, 0.18], dtype=np.float32)
     commands = np.zeros((4, 4), dtype=np.float32)
     commands[:, 3] = thrust

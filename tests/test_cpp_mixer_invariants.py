@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
+from conftest import PX4_QUAD_X_MIX
 from mixer_py import _core
 
 Array = NDArray[np.float64]
@@ -31,8 +32,7 @@ class Table(NamedTuple):
 
 
 def quad_x() -> Table:
-    r = 0.707107
-    mix = np.array([[-r, r, 1, 1], [r, -r, 1, 1], [r, r, -1, 1], [-r, -r, -1, 1]], dtype=float)
+    mix = PX4_QUAD_X_MIX
     return Table(AXES4, mix, np.linalg.pinv(mix), np.zeros(4), np.ones(4))
 
 

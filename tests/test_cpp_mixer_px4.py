@@ -12,25 +12,15 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
+from conftest import px4_quad_x_mixer
 from mixer_py import _core
 
-R = 0.707107
-QUAD_X_MIX = np.array(
-    [[-R, R, 1.0, 1.0], [R, -R, 1.0, 1.0], [R, R, -1.0, 1.0], [-R, -R, -1.0, 1.0]]
-)
+R = 0.707107  # the entries of PX4_QUAD_X_MIX, for the worked cases below
 ROLL, PITCH, YAW, THRUST = range(4)
 
 
 def quad_x(algorithm: str = "px4", airmode: int = 0) -> _core.Mixer:
-    mixer = _core.Mixer(
-        ["roll", "pitch", "yaw", "thrust"],
-        QUAD_X_MIX,
-        np.linalg.pinv(QUAD_X_MIX),
-        np.zeros(4),
-        np.ones(4),
-    )
-    mixer.algorithm = algorithm
-    mixer.airmode = airmode
+    mixer: _core.Mixer = px4_quad_x_mixer(algorithm=algorithm, airmode=airmode)
     return mixer
 
 

@@ -9,16 +9,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from conftest import AIRFRAMES, PX4_GEOMETRIES
+from conftest import AIRFRAMES, PX4_GEOMETRIES, PX4_QUAD_X_MIX
 from mixer_py import MixerTables, allocation_matrix, load_airframe, mixer_tables
 
-# PX4's compiled quad_x table (_config_quad_x in the firmware), [roll, pitch, yaw, thrust].
-PX4_QUAD_X = [
-    [-0.707107, 0.707107, 1.0, 1.0],
-    [0.707107, -0.707107, 1.0, 1.0],
-    [0.707107, 0.707107, -1.0, 1.0],
-    [-0.707107, -0.707107, -1.0, 1.0],
-]
 WRENCH_ROW = {"fx": 0, "fy": 1, "thrust": 2, "roll": 3, "pitch": 4, "yaw": 5}
 FRD_SIGN = {"roll": 1, "pitch": -1, "yaw": -1, "fx": 1, "fy": -1, "thrust": 1}
 NATIVE = sorted(AIRFRAMES.glob("*.toml"))
@@ -59,7 +52,7 @@ def test_px4_normalization_reproduces_px4s_quad_x_table():
     tables = mixer_tables(load_airframe(PX4_GEOMETRIES / "quad_x.toml"), normalization="px4")
     assert (tables.frame, tables.normalization) == ("frd", "px4")
     assert tables.axes == ("roll", "pitch", "yaw", "thrust")
-    np.testing.assert_allclose(tables.mix, PX4_QUAD_X, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(tables.mix, PX4_QUAD_X_MIX, rtol=0, atol=1e-6)
     np.testing.assert_allclose(tables.effectiveness, np.linalg.pinv(tables.mix), atol=1e-12)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import PX4_GEOMETRIES, REPO
+from conftest import PX4_GEOMETRIES, PX4_QUAD_X_MIX, REPO
 from mixer_py import load_airframe, mixer_tables
 
 ULOG = REPO.parent / "shared" / "reference" / "ulog"
@@ -19,8 +19,7 @@ def test_quad_x_log_gives_px4s_quad_x_table():
                           normalization="px4-ca")  # fmt: skip
     assert tables.axes == ("roll", "pitch", "yaw", "thrust")
     assert tables.frame == "frd"
-    expected = [[-S, S, 1, 1], [S, -S, 1, 1], [S, S, -1, 1], [-S, -S, -1, 1]]
-    np.testing.assert_allclose(tables.mix, expected, atol=1e-6)
+    np.testing.assert_allclose(tables.mix, PX4_QUAD_X_MIX, atol=1e-6)
     legacy = mixer_tables(load_airframe(PX4_GEOMETRIES / "quad_x.toml"), normalization="px4")
     np.testing.assert_allclose(tables.mix, legacy.mix, atol=1e-6)
 

@@ -16,6 +16,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..airframe_file import load_airframe
+from ..mixing import ALGORITHMS
 from .energy import DEFAULT_EFFICIENCY, Battery, hover_power
 from .loop import RATE_RANGE, run_closed_loop
 from .metrics import report as scenario_report
@@ -110,7 +111,7 @@ def add_sim_parsers(commands: argparse._SubParsersAction[Any]) -> None:
 
 
 def _add_scenario_options(sim: argparse.ArgumentParser) -> None:
-    sim.add_argument("--algorithm", choices=("clip", "px4"), help="scenario: mixer (px4)")
+    sim.add_argument("--algorithm", choices=ALGORITHMS, help="scenario: mixer (px4)")
     sim.add_argument("--rate", type=_rate, metavar="HZ", help="scenario: control rate (1000)")
     sim.add_argument("--plot", metavar="OUT.png", help="scenario: write a figure (PNG)")
 
