@@ -3,7 +3,7 @@
 Usage: python3 bench/bench_closed_loop.py [--scenario hover] [--airframe airframes/fx6.toml]
        [--algorithm px4] [--duration 10] [--runs 5]
 Prints the median wall time over the runs and the real-time factor (simulated s per wall
-s); the target on the 2-core development machine is >= 20x (docs/simulation.md).
+s); the target on the 2-core development machine is >= 50x (docs/simulation.md).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from mixer_py.mixer import ALGORITHMS
 from mixer_py.sim.loop import ExitStatus, run_closed_loop
 from mixer_py.sim.scenarios import scenario
 
-TARGET_FACTOR = 20.0
+TARGET_FACTOR = 50.0  # issue 12: aerodynamics on, still >= 50x
 
 
 def main() -> int:

@@ -10,6 +10,7 @@ project(mixer_firmware LANGUAGES CXX)
 set(MIXER_TABLES_HEADER "" CACHE FILEPATH "a header written by mixer-py generate --format cpp")
 set(MIXER_TABLES "" CACHE STRING "the constexpr tables in it, e.g. mixer_tables::octa_x::tables")
 set(MIXER_OPTIMIZE "-O2" CACHE STRING "optimization flag of the firmware")
+set(MIXER_ALGORITHM "" CACHE STRING "Clip, Px4, Px4Ca or Prioritized: link that one alone")
 if(NOT MIXER_TABLES_HEADER OR NOT MIXER_TABLES)
   message(FATAL_ERROR "set MIXER_TABLES_HEADER and MIXER_TABLES")
 endif()
@@ -24,6 +25,9 @@ target_include_directories(mix_vectors.elf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.
                            ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/../cpp/tests)
 target_include_directories(mix_vectors.elf SYSTEM PRIVATE ${EIGEN3_INCLUDE})
 target_compile_definitions(mix_vectors.elf PRIVATE MIXER_TARGET "MIXER_TABLES=${MIXER_TABLES}")
+if(MIXER_ALGORITHM)
+  target_compile_definitions(mix_vectors.elf PRIVATE "MIXER_ALGORITHM=${MIXER_ALGORITHM}")
+endif()
 target_compile_options(mix_vectors.elf PRIVATE ${MIXER_OPTIMIZE} -Wall -Wextra -Wpedantic -Werror
                        -include ${MIXER_TABLES_HEADER} -fstack-usage)
 target_link_options(mix_vectors.elf PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld

@@ -26,7 +26,7 @@ DATA = REPO / "tests" / "data" / "bad_inputs"
 SHARED = REPO.parent / "shared" / "reference"
 CASES: list[dict[str, Any]] = tomllib.loads((DATA / "expected.toml").read_text())["case"]
 KINDS = ("native", "px4_geometry", "px4_params", "commands", "speeds", "paired", "ulog",
-         "outputs")  # fmt: skip
+         "outputs", "body")  # fmt: skip
 SECONDS_PER_CASE = 2.0
 HANG_GUARD = 20  # s: a case that blocks (a FIFO read) fails instead of hanging the suite
 

@@ -91,6 +91,25 @@ def test_mix_prioritized_with_a_failed_rotor_equals_the_reference(tmp_path):
     np.testing.assert_allclose(outputs, expected.outputs, atol=1e-4)
 
 
+def test_mix_defaults_to_prioritized(tmp_path):
+    """No --algorithm: prioritized (issue 9), which on these saturating commands differs
+    from px4 and equals the reference's prioritized outputs."""
+    commands = np.array([[1.0, 1.0, 1.0, 0.1], [0.8, -0.6, -1.0, 0.9], [0.0, 0.0, 1.0, 0.5]])
+    source = tmp_path / "cmds.csv"
+    write_commands(source, commands)
+    tables = mixer_tables(load_airframe(AIRFRAMES / "quad_x.toml"))
+    outputs = {}
+    for name, options in (("default", []), ("px4", ["--algorithm", "px4"])):
+        target = tmp_path / f"{name}.csv"
+        result = run(str(AIRFRAMES / "quad_x.toml"), *options, "--input", str(source),
+                     "--output", str(target))  # fmt: skip
+        assert result.returncode == 0, result.stderr
+        outputs[name] = read_outputs(target, tables.rotor_names)
+    expected = reference_mix(tables, commands, algorithm="prioritized")
+    np.testing.assert_allclose(outputs["default"], expected.outputs, atol=1e-4)
+    assert np.abs(outputs["default"] - outputs["px4"]).max() > 0.05
+
+
 def test_mix_failed_works_for_every_algorithm(tmp_path):
     source, target = tmp_path / "cmds.csv", tmp_path / "out.csv"
     write_commands(source, [[0.2, -0.1, 0.1, 0.5], [0.0, 0.0, 0.0, 0.3]])
@@ -108,7 +127,7 @@ def test_mix_failed_works_for_every_algorithm(tmp_path):
     (["--failed", "nose"], "{airframe}: no rotor 'nose' (rotors: 0 "),
     (["--failed", "4"], "{airframe}: no rotor '4' (rotors: 0 "),
     (["--failed", "1,1"], "{airframe}: a rotor is named twice in '1,1'"),
-    (["--budget", "0.5"], "--budget: for --algorithm prioritized only"),
+    (["--algorithm", "px4", "--budget", "0.5"], "--budget: for --algorithm prioritized only"),
     (["--algorithm", "prioritized", "--budget", "1.5"], "argument --budget: must be in [0, 1]"),
     (["--algorithm", "prioritized", "--yaw-reserve", "x"], "argument --yaw-reserve: not a number"),
 ])  # fmt: skip

@@ -26,7 +26,7 @@ SUMMARY_KEYS = {"duration", "altitude_change", "min_altitude", "max_altitude",
                 "final_shaft_power"}  # fmt: skip
 ENERGY_KEYS = {"name", "source_file", "hover_speed", "hover_throttle", "hover_command",
                "shaft_power", "electrical_power", "efficiency", "ideal_power",
-               "figure_of_merit", "endurance", "thrust_to_weight"}  # fmt: skip
+               "figure_of_merit", "endurance", "thrust_to_weight", "radius", "pack"}  # fmt: skip
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
@@ -137,9 +137,17 @@ def test_energy_compares_fx6_and_nfx6():
     assert set(fx6) == ENERGY_KEYS and (fx6["name"], nfx6["name"]) == ("fx6", "nfx6")
     tilt = (1 / math.cos(math.radians(20.0))) ** 1.5
     assert nfx6["shaft_power"] / fx6["shaft_power"] == pytest.approx(tilt, rel=1e-9)
-    assert fx6["endurance"] == pytest.approx(
-        report["battery"]["usable_energy"] / fx6["electrical_power"]
+    assert fx6["pack"]["cells"] == 4 and fx6["radius"] == [0.1] * 6  # fx6.toml's own
+    assert report["radius"] is None
+    # the battery flags replace the pack by a constant-voltage battery
+    flags = run("energy", str(FX6), "--battery-mah", "5000", "--json")
+    constant = json.loads(flags.stdout)
+    only = constant["airframes"][0]
+    assert only["pack"] is None
+    assert only["endurance"] == pytest.approx(
+        constant["battery"]["usable_energy"] / only["electrical_power"]
     )
+    assert fx6["endurance"] != pytest.approx(only["endurance"], rel=1e-3)
     assert 0.4 < fx6["figure_of_merit"] < 0.85
     text = run("energy", str(FX6), str(AIRFRAMES / "nfx6.toml")).stdout
     assert text.splitlines()[1].startswith("fx6") and text.splitlines()[2].startswith("nfx6")

@@ -21,6 +21,7 @@ DOCUMENTED_METRICS = [
     "yaw_error_peak_deg", "position_error_final", "position_error_rms",
     "position_error_peak_held", "altitude_loss", "max_tilt_deg", "saturation_time", "energy",
     "mean_power", "tilt_held", "heading_held", "attitude_held", "altitude_held", "departed",
+    "battery_charge_final", "battery_voltage_final", "battery_voltage_min", "omega_max_final",
 ]  # fmt: skip
 STEP_KEYS = ["axis", "time", "target_deg", "settle_time", "overshoot_pct"]
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -40,9 +41,10 @@ def test_hover_json_has_the_stable_keys_in_order():
     report = json.loads(result.stdout)
     assert list(report) == REPORT_KEYS
     assert list(report["metrics"]) == DOCUMENTED_METRICS == list(METRIC_KEYS)
-    assert report["airframe"] == "quad_x" and report["algorithm"] == "px4"
+    assert report["airframe"] == "quad_x" and report["algorithm"] == "prioritized"  # default
     assert report["status"] == "COMPLETED" and report["flown"] == report["duration"] == 8.0
     assert report["metrics"]["position_error_peak_held"] < 0.01 and report["steps"] == []
+    assert 0.99 < report["metrics"]["battery_charge_final"] < 1.0  # quad_x's 3S 2200 mAh
 
 
 def test_algorithm_and_rate_reach_the_run(capsys):
@@ -58,7 +60,8 @@ def test_algorithm_and_rate_reach_the_run(capsys):
 def test_text_output_names_the_scenario_and_the_outcome(capsys):
     assert main(["sim", QUAD, "--scenario", "pitch_step"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("pitch_step on quad_x (px4, 1000 Hz): the scenario ran to its end")
+    assert out.startswith("pitch_step on quad_x (prioritized, 1000 Hz): the scenario ran to "
+                          "its end")  # fmt: skip
     assert "attitude_held" in out and "step pitch to 15 deg" in out
 
 

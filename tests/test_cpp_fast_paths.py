@@ -2,9 +2,11 @@
 their own header next to the portable code they must equal).
 
 cpp/tests/fast_path_equality.cpp hashes every result of 20,000 clip cycles on a generated
-table. Built with __SSE2__ (Mixer::mix takes clip_cycle_sse2 for 4-axis tables with 4, 8,
-12 or 16 rotors) and without it (the portable cycle only), the hashes must be equal; and a
-fault planted in the fast path must change the hash, so the fast path really ran.
+table. Built with __SSE2__ (Mixer::mix takes clip_cycle_sse2 for 4-axis tables of any rotor
+count, with inert padding motors up to a multiple of 4), without it (a Cortex-M's paths:
+section 5 in one unrolled pass, finish_scalar.hpp) and with MIXER_PORTABLE_ONLY (the
+portable steps only), the hashes must be equal; and a fault planted in the fast path must change
+the hash, so the fast path really ran.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ PROGRAM = REPO / "cpp" / "tests" / "fast_path_equality.cpp"
 CXX = shutil.which("g++") or "g++"
 FLAGS = ["-std=c++17", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-fno-exceptions",
          "-fno-rtti", "-I", "/usr/include/eigen3"]  # fmt: skip
-PORTABLE = ["-U__SSE2__", "-DEIGEN_DONT_VECTORIZE"]  # the macro gone, the fast path is too
+SCALAR = ["-U__SSE2__", "-DEIGEN_DONT_VECTORIZE"]  # the macro gone: a Cortex-M's paths
+PORTABLE = [*SCALAR, "-DMIXER_PORTABLE_ONLY"]  # no fast path at all
 
 
 def ring_airframe(path: Path, rotors: int) -> Path:
@@ -60,7 +63,7 @@ def generated_header(tmp: Path, airframe_path: Path) -> Path:
     return header
 
 
-@pytest.fixture(params=[4, 8, 12, 16], ids=lambda n: f"{n}_rotors")
+@pytest.fixture(params=[4, 6, 8, 12, 16], ids=lambda n: f"{n}_rotors")
 def header(request, tmp_path) -> Path:
     n = request.param
     source = {4: AIRFRAMES / "quad_x.toml", 8: AIRFRAMES / "octa_x.toml"}.get(n)
@@ -72,6 +75,8 @@ def test_sse2_cycle_equals_the_portable_cycle(header, tmp_path):
     fast = build_and_run(tmp_path, header, INCLUDE, [], "sse2")
     portable = build_and_run(tmp_path, header, INCLUDE, PORTABLE, "portable")
     assert fast.split()[1] == "4" and fast == portable
+    if header.stem in ("ring6", "octa_x"):  # the Cortex-M cycle, odd and even pair counts
+        assert build_and_run(tmp_path, header, INCLUDE, SCALAR, "scalar") == portable
 
 
 def test_a_fault_in_the_fast_path_changes_the_hash(tmp_path):

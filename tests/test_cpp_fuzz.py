@@ -44,7 +44,8 @@ def finish(process: subprocess.Popen[str]) -> None:
 
 def test_every_cpp_test_program_is_covered():
     # test_mixer_poison.cpp has no main(): a compile-only unit (tests/test_cpp_mixer_build.py)
-    programs = {"test_mixer_no_heap.cpp", "fast_path_equality.cpp", "fuzz_mixer.cpp"}
+    programs = {"test_mixer_no_heap.cpp", "fast_path_equality.cpp", "fuzz_mixer.cpp",
+                "constexpr_mixer.cpp"}
     assert {p.name for p in TESTS.glob("*.cpp")} == {*programs, "test_mixer_poison.cpp"}
     assert "int main(" not in (TESTS / "test_mixer_poison.cpp").read_text()
 
@@ -66,13 +67,15 @@ def sanitized(tmp_path_factory: pytest.TempPathFactory) -> Path:
                str(tmp / "no_heap")]),
         build([CLANG, *BASE, *SANITIZE, "-include", str(header), "-DMIXER_TABLES=t::tables",
                str(TESTS / "fast_path_equality.cpp"), "-o", str(tmp / "fast_path")]),
+        build([CLANG, *BASE, *SANITIZE, "-include", str(header), "-DMIXER_TABLES=t::tables",
+               str(TESTS / "constexpr_mixer.cpp"), "-o", str(tmp / "constexpr")]),
     ]  # fmt: skip
     for job in jobs:
         finish(job)
     return tmp
 
 
-@pytest.mark.parametrize("program", ["no_heap", "fast_path"])
+@pytest.mark.parametrize("program", ["no_heap", "fast_path", "constexpr"])
 def test_the_cpp_tests_run_clean_under_asan_and_ubsan(sanitized, program):
     result = subprocess.run([str(sanitized / program)], capture_output=True, text=True,
                             check=False, timeout=120, env=ENV)  # fmt: skip
@@ -81,6 +84,8 @@ def test_the_cpp_tests_run_clean_under_asan_and_ubsan(sanitized, program):
     if program == "no_heap":
         # every table (5) with every case (10 or more): the whole program ran
         assert result.stdout.count("\ncase ") >= 50 and "\nensure_calls " in result.stdout
+    elif program == "constexpr":  # cpp/tests/constexpr_mixer.cpp: no result differs
+        assert result.stdout == "0 0 0\n"
     else:
         assert re.fullmatch(r"8 4 [0-9a-f]{16}\n", result.stdout)
 

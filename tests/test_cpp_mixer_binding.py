@@ -14,7 +14,7 @@ from mixer_py import _core
 AXES6 = ["roll", "pitch", "yaw", "fx", "fy", "thrust"]
 
 
-@pytest.mark.parametrize("n", range(1, 13))
+@pytest.mark.parametrize("n", range(1, 17))
 def test_every_size_and_axis_subset_mixes(n: int) -> None:
     rng = np.random.default_rng(n)
     for m in range(1, 7):
@@ -23,6 +23,7 @@ def test_every_size_and_axis_subset_mixes(n: int) -> None:
         mixer = _core.Mixer(axes, mix, np.linalg.pinv(mix), -np.ones(n), np.ones(n))
         mixer.algorithm = "clip"
         assert (mixer.rotor_count, mixer.axis_count) == (n, m)
+        assert mixer.instance_axes == (4 if m <= 4 else 6)  # Mixer<N, 4> or Mixer<N, 6>
         commands = rng.uniform(0, 0.05, size=(50, m))
         out = mixer.mix_batch(commands)
         assert out.outputs.shape == (50, n) and out.achieved.shape == (50, m)
@@ -63,9 +64,9 @@ def test_bad_tables_raise_value_error(kwargs: dict[str, object], message: str) -
 
 
 def test_rotor_count_out_of_range_raises() -> None:
-    mix = np.ones((13, 1))
-    with pytest.raises(ValueError, match="N in"):
-        _core.Mixer(["thrust"], mix, mix.T, np.zeros(13), np.ones(13))
+    mix = np.ones((17, 1))
+    with pytest.raises(ValueError, match=r"N in \[1, 16\]"):
+        _core.Mixer(["thrust"], mix, mix.T, np.zeros(17), np.ones(17))
 
 
 @pytest.mark.parametrize(

@@ -2,8 +2,8 @@
 operator new by std::abort, and is linked so that malloc, calloc, realloc and free called
 from it abort too) on every fast path (4, 8, 12, 16 rotors with 4 axes; 6 axes), and gives
 the pybind11 module's results, number for number, for the same tables and command
-sequences (NaN, inf and 1e30 included); the binding takes at most 12 rotors, so the
-16-rotor results are checked against their own definitions instead."""
+sequences (NaN, inf and 1e30 included): the binding runs the same Mixer<N, 4> (and
+Mixer<6, 6>) for every rotor count up to the header's 16."""
 
 from __future__ import annotations
 
@@ -26,7 +26,6 @@ FLAGS += ["-fno-exceptions", "-fno-rtti", "-O2"]
 C_HEAP = ("malloc", "calloc", "realloc", "free")
 WRAP = "-Wl," + ",".join(f"--wrap={name}" for name in C_HEAP)
 TABLES = {"quad_x": 4, "ring8": 8, "ring12": 12, "ring16": 16, "hex6": 6}
-BINDING_ROTORS = 12  # kRotors in cpp/src/bindings/mixer_store.hpp
 AXES = ("roll", "pitch", "yaw", "fx", "fy", "thrust")
 Floats = NDArray[np.float32]
 
@@ -103,28 +102,11 @@ def test_every_heap_entry_aborts(program: Path, probe: str) -> None:
     assert result.returncode == -signal.SIGABRT
 
 
-def test_the_binding_limit_is_the_bindings() -> None:
+def test_the_binding_limit_is_the_headers() -> None:
     store = (ROOT / "cpp" / "src" / "bindings" / "mixer_store.hpp").read_text()
-    assert f"constexpr int kRotors = {BINDING_ROTORS};" in store
-
-
-def check_definitions(table: Table, case: Case, data: NDArray[np.float64]) -> None:
-    """Rotor counts beyond the binding: outputs in their limits, achieved = effectiveness @
-    thrust, unallocated = demand - achieved, every number finite (docs/mixer.md 5)."""
-    n, m = table.n, table.m
-    outputs, thrust = data[:, m : m + n], data[:, m + n : m + 2 * n]
-    achieved, unallocated = (
-        data[:, m + 2 * n : 2 * m + 2 * n],
-        data[:, 2 * m + 2 * n : 3 * m + 2 * n],
-    )
-    assert np.all(np.isfinite(data[:, m:]))
-    assert np.all((outputs >= table.floats("output_min")) & (outputs <= table.floats("output_max")))
-    effectiveness = table.floats("effectiveness").reshape(m, n).astype(np.float64)
-    np.testing.assert_allclose(achieved, thrust @ effectiveness.T, rtol=0, atol=1e-5)
-    commands = np.nan_to_num(data[:, :m], nan=0.0, posinf=0.0, neginf=0.0)
-    lower = np.where(np.array([int(a) == 5 for a in table.rows["axes"]]), 0.0, -1.0)
-    demand = np.clip(commands, lower, 1.0)
-    np.testing.assert_allclose(unallocated, demand - achieved, rtol=0, atol=1e-6)
+    assert "constexpr int kRotors = mixer::kMaxRotors;" in store
+    header = (ROOT / "cpp" / "include" / "mixer" / "tables.hpp").read_text()
+    assert f"inline constexpr int kMaxRotors = {max(TABLES.values())};" in header
 
 
 def test_no_heap_program_matches_the_binding(program: Path) -> None:
@@ -140,10 +122,10 @@ def test_no_heap_program_matches_the_binding(program: Path) -> None:
         data = np.array(case.rows)
         commands = data[:, :m].astype(np.float32)
         specials += int(np.sum(~np.isfinite(commands) | (np.abs(commands) > 1e29)))
-        if n > BINDING_ROTORS:
-            check_definitions(table, case, data)
-            continue
         got = make_mixer(table, case.header).mix_batch(commands, float(case.header[7]))
+        if case.header[1] != "3":  # %.9g round-trips a float32: bit for bit (prioritized: below)
+            expected_outputs = data[:, m : m + n].astype(np.float32)
+            np.testing.assert_array_equal(got.outputs, expected_outputs, err_msg=str(case.header))
         start = m
         for name, width in (("outputs", n), ("thrust", n), ("achieved", m), ("unallocated", m)):
             expected = data[:, start : start + width]

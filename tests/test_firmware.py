@@ -38,14 +38,16 @@ def generated(tmp: Path, name: str) -> Path:
     return header
 
 
-def build_target(tmp: Path, name: str, optimize: str = "-O2") -> Path:
+def build_target(tmp: Path, name: str, optimize: str = "-O2", algorithm: str = "") -> Path:
+    """The test firmware for airframe `name`; algorithm (Clip, Px4, Px4Ca, Prioritized):
+    an image linking that one alone (else all, chosen by config)."""
     header = generated(tmp, name)
-    build = tmp / f"build_{name}_{optimize.replace(';', '_').replace('-', '')}"
+    build = tmp / f"build_{name}_{optimize.replace(';', '_').replace('-', '')}{algorithm}"
     cmake = shutil.which("cmake") or "cmake"
     configure = [cmake, "-S", str(FIRMWARE), "-B", str(build), "-G", "Ninja",
                  f"-DCMAKE_TOOLCHAIN_FILE={TOOLCHAIN}", f"-DMIXER_TABLES_HEADER={header}",
                  f"-DMIXER_TABLES=mixer_tables::{name}::tables",
-                 f"-DMIXER_OPTIMIZE={optimize}"]  # fmt: skip
+                 f"-DMIXER_OPTIMIZE={optimize}", f"-DMIXER_ALGORITHM={algorithm}"]  # fmt: skip
     for command in (configure, [cmake, "--build", str(build)]):
         done = subprocess.run(command, capture_output=True, text=True, check=False, timeout=300)
         assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
@@ -93,3 +95,30 @@ def test_the_image_links_nothing_a_flight_controller_forbids(optimize, tmp_path)
     symbols = {line.split()[-1] for line in nm.stdout.splitlines() if line.strip()}
     assert sorted(s for s in symbols if FORBIDDEN.match(s)) == []
     assert any("5Mixer" in s for s in symbols)  # the mixer is in it (not optimized away)
+
+
+def test_a_one_algorithm_image_links_it_alone_with_its_mixers_in_flash(tmp_path):
+    # Mixer<N, M, Algorithm::X> (linked.hpp): the image holds X's code and nothing else, its
+    # constexpr Mixers (firmware/src/mix_vectors.cpp, CaseMixer) are read-only data, and its
+    # outputs are still the host's (the host build links all algorithms).
+    host = run_host(tmp_path, "octa_x")
+    symbols_of = {}
+    for algorithm in ("Clip", "Px4"):
+        elf = build_target(tmp_path, "octa_x", "-O2", algorithm)
+        done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=True,
+                              timeout=120)  # fmt: skip
+        found = dict(re.findall(r"^(\w+) ([0-9a-f]{16})$", done.stdout + done.stderr,
+                                flags=re.MULTILINE))  # fmt: skip
+        expected = ["clip"] if algorithm == "Clip" else ["px4_airmode0", "px4_airmode1",
+                                                         "px4_airmode2"]  # fmt: skip
+        assert found == {case: host[case] for case in expected}
+        nm = subprocess.run(["arm-none-eabi-nm", "-C", str(elf)], capture_output=True,
+                            text=True, check=True).stdout  # fmt: skip
+        mixers = [line.split()[1] for line in nm.splitlines() if "::kMixer" in line]
+        assert mixers and set(mixers) == {"r"}  # .rodata: no copy in RAM, no constructor
+        symbols_of[algorithm] = nm
+        size = subprocess.run(["arm-none-eabi-size", "-A", str(elf)], capture_output=True,
+                              text=True, check=True).stdout  # fmt: skip
+        assert re.search(r"^\.data\s+0\s", size, flags=re.MULTILINE)
+    assert "desaturate" not in symbols_of["Clip"] and "desaturate" in symbols_of["Px4"]
+    assert all("prioritized_mix" not in nm for nm in symbols_of.values())

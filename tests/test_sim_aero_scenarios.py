@@ -22,15 +22,31 @@ from mixer_py.sim.scenarios import SCENARIOS, SetpointChange, scenario
 from mixer_py.sim.wind import TURBULENCE_LEVELS, Turbulence, Wind
 
 AERO_KEYS = ("c_Dx", "c_Dy", "c_Dz", "k_d", "k_z", "k_h", "k_flap")
+BATTERY_LINES = ("[battery]", "cells", "capacity_mAh", "internal_resistance")
 FX6 = AIRFRAMES / "fx6.toml"
 
 
+def without(source, tmp_path, prefixes):
+    """A copy of an airframe file without the lines that start with `prefixes`."""
+    lines = source.read_text().splitlines(keepends=True)
+    path = tmp_path / f"{source.stem}_without_{len(prefixes)}.toml"
+    path.write_text("".join(line for line in lines if not line.startswith(prefixes)))
+    return path
+
+
 def without_air(tmp_path):
-    """fx6.toml without its aerodynamic keys: the same vehicle in a vacuum."""
-    lines = FX6.read_text().splitlines(keepends=True)
-    path = tmp_path / "fx6_vacuum.toml"
-    path.write_text("".join(line for line in lines if not line.startswith(AERO_KEYS)))
+    """fx6.toml without its aerodynamic keys (and pack): the same vehicle in a vacuum."""
+    path = without(FX6, tmp_path, AERO_KEYS + BATTERY_LINES)
     assert VehicleModel.from_airframe(load_airframe(path)).aerodynamics is None
+    return path
+
+
+def without_pack(source, tmp_path):
+    """The airframe at a constant voltage: its [battery] removed. The tests of the
+    aerodynamics below isolate them from the pack's sag, which slowly lowers omega_max
+    (a draining pack keeps the sink rate growing; test_sim_battery.py)."""
+    path = without(source, tmp_path, BATTERY_LINES)
+    assert load_airframe(path).battery is None
     return path
 
 
@@ -47,7 +63,7 @@ def test_the_yaw_spin_after_a_hexarotor_rotor_stop_is_bounded_by_aerodynamic_dam
     air, a hub at l moving at r l in the rotor plane feels the H-force -k_d |w_i| r l, so the
     yaw damping is D = k_d l^2 sum |w_i| and r settles at tau_d / D (and the sink rate at
     the speed where the induced inflow makes up the lost thrust)."""
-    air = high_motor_stop(FX6)
+    air = high_motor_stop(without_pack(FX6, tmp_path))
     vacuum = high_motor_stop(without_air(tmp_path))
     airframe = air.airframe
     spin, k_tau = (np.array([getattr(r, k) for r in airframe.rotors]) for k in ("spin", "k_tau"))
@@ -121,8 +137,8 @@ def test_the_turbulence_scenario_holds_position_and_is_repeatable():
     assert np.abs(other.position - result.position).max() > 0.01
 
 
-def test_the_command_line_wind_and_turbulence_reach_the_run(capsys):
-    quad = str(AIRFRAMES / "quad_x.toml")
+def test_the_command_line_wind_and_turbulence_reach_the_run(capsys, tmp_path):
+    quad = str(without_pack(AIRFRAMES / "quad_x.toml", tmp_path))
     assert main(["sim", quad, "--scenario", "roll_step", "--wind", "2,-1,0.5",
                  "--turbulence", "severe", "--json"]) == 0  # fmt: skip
     report = json.loads(capsys.readouterr().out)

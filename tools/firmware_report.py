@@ -1,8 +1,12 @@
 """Writes docs/firmware.md: the mixer on a Cortex-M4F (arm-none-eabi-g++ -O2, the toolchain
 file in firmware/), per airframe and algorithm, measured under qemu-system-arm.
 
-- size: the test firmware's sections less those of the same firmware with no mixer call
-  (MIXER_NO_MIX), so the startup code and the vector harness are not counted;
+- images: one per algorithm (Mixer<N, M, Algorithm::X>: that algorithm alone linked) and
+  one linking all four (Mixer<N, M>, chosen by config); every Mixer but the prioritized
+  one is a constexpr object (in .rodata, one per case: the px4 image holds three);
+- size: .text is the sum of the library's functions (namespace mixer, nm -S); .rodata,
+  .data, .bss are the test firmware's sections less those of the same firmware with no
+  mixer call (MIXER_NO_MIX): the tables and the constexpr Mixers, no start-up code;
 - stack: the largest -fstack-usage frame among the mixer's own functions (a frame of a
   function the compiler inlined is counted in its caller);
 - instructions per mix: mean and worst over the 400 test vectors (half with a stopped
@@ -29,6 +33,23 @@ from test_firmware import AIRFRAME_NAMES, QEMU, build_target  # noqa: E402
 CLOCK_MHZ = 168.0
 
 
+def mixer_text(elf: Path) -> int:
+    """Bytes of the library's own functions (namespace mixer, nm sizes): what the image
+    links for the mixer, the harness that calls it not counted."""
+    out = subprocess.run(["arm-none-eabi-nm", "-S", str(elf)], capture_output=True, text=True,
+                         check=True).stdout  # fmt: skip
+    total = 0
+    for line in out.splitlines():
+        fields = line.split()
+        if (
+            len(fields) == 4
+            and fields[2] in "tTwW"
+            and fields[3].startswith(("_ZN5mixer", "_ZNK5mixer"))
+        ):
+            total += int(fields[1], 16)
+    return total
+
+
 def sections(elf: Path) -> dict[str, int]:
     out = subprocess.run(["arm-none-eabi-size", "-A", str(elf)], capture_output=True, text=True,
                          check=True).stdout  # fmt: skip
@@ -41,7 +62,7 @@ def mixer_stack(build: Path) -> int:
     for su in build.rglob("*.su"):
         for line in su.read_text().splitlines():
             where, size, _kind = line.rsplit("\t", 2)
-            if "mixer::" in where or "Mixer" in where:
+            if "/cpp/include/mixer/" in where:  # the library's own functions only
                 frames.append(int(size))
     return max(frames, default=0)
 
@@ -54,6 +75,11 @@ def instructions(elf: Path) -> dict[str, tuple[int, int]]:
             re.findall(r"^(\w+) instructions (\d+) (\d+)$", out, flags=re.MULTILINE)}  # fmt: skip
 
 
+# (image, what it links): MIXER_ALGORITHM of the build ("" = all algorithms).
+IMAGES = (("Clip", "clip"), ("Px4", "px4"), ("Px4Ca", "px4-ca"), ("Prioritized", "prioritized"),
+          ("", "all"))  # fmt: skip
+
+
 def report() -> str:
     lines = [
         "# The mixer as firmware (Cortex-M4F)",
@@ -61,27 +87,33 @@ def report() -> str:
         "Written by `python3 tools/firmware_report.py` (method in its docstring): Debian's",
         "arm-none-eabi-g++ 12, `-O2 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16",
         "-fno-exceptions -fno-rtti`, newlib-nano, `--gc-sections`; run in qemu-system-arm",
-        "(mps2-an386). Every image holds all algorithms (one Mixer per algorithm, chosen at run",
-        "time); bytes are the mixer's own, the firmware without a mix call subtracted.",
+        "(mps2-an386). One image per algorithm (`Mixer<N, M, Algorithm::X>` links that one",
+        "alone) and one linking all (`Mixer<N, M>`, chosen by config, its rows under `all`);",
+        ".text: the library's functions (nm); the other sections: the image less one without",
+        "a mix call (tables and Mixer objects). The Mixers are",
+        "`constexpr` objects in .rodata (one per row of the image: the px4 image holds three),",
+        "except the prioritized one (its set-up is run-time code: built on the stack).",
         "`tests/test_firmware.py` checks that the outputs are bit-identical to the host's.",
         "",
-        "| airframe | algorithm | .text | .rodata | .data | .bss | stack (B) | instructions per"
+        "| airframe | links | case | .text | .rodata | .data | .bss | stack (B) | instructions per"
         " mix, mean / worst | us at 168 MHz, mean / worst |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     with tempfile.TemporaryDirectory() as tmp:
         for name in AIRFRAME_NAMES:
-            elf = build_target(Path(tmp), name)
-            bare = build_target(Path(tmp), name, "-O2;-DMIXER_NO_MIX")
-            size, base = sections(elf), sections(bare)
-            own = {k: size[k] - base[k] for k in size}
-            stack = mixer_stack(elf.parent)
-            for algorithm, (mean, worst) in instructions(elf).items():
-                lines.append(
-                    f"| {name} | {algorithm} | {own['text']} | {own['rodata']} | {own['data']} |"
-                    f" {own['bss']} | {stack} | {mean} / {worst} |"
-                    f" {mean / CLOCK_MHZ:.1f} / {worst / CLOCK_MHZ:.1f} |"
-                )
+            base = sections(build_target(Path(tmp), name, "-O2;-DMIXER_NO_MIX"))
+            for algorithm, links in IMAGES:
+                elf = build_target(Path(tmp), name, "-O2", algorithm)
+                size = sections(elf)
+                own = {k: size[k] - base[k] for k in size}
+                own["text"] = mixer_text(elf)
+                stack = mixer_stack(elf.parent)
+                for case, (mean, worst) in instructions(elf).items():
+                    lines.append(
+                        f"| {name} | {links} | {case} | {own['text']} | {own['rodata']} |"
+                        f" {own['data']} | {own['bss']} | {stack} | {mean} / {worst} |"
+                        f" {mean / CLOCK_MHZ:.1f} / {worst / CLOCK_MHZ:.1f} |"
+                    )
     return "\n".join(lines) + "\n"
 
 

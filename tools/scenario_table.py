@@ -11,7 +11,7 @@ from mixer_py.sim.scenarios import SCENARIOS, scenario
 
 AIRFRAMES = Path(__file__).resolve().parents[1] / "airframes"
 EXTRA = {"hover": ("quad_x", "octa_x", "nfx6"), "motor_stop": ("octa_x",)}
-MIXERS = ("px4", "clip")
+MIXERS = ("prioritized", "px4", "clip")  # the default first
 HEAD = ("| scenario | airframe | mixer | status | roll/pitch err RMS / peak (deg) | yaw err RMS "
         "(deg) | pos. err final (m) | alt. loss (m) | sat. time (s) | energy (kJ) | attitude "
         "held | altitude held | step Ts (s) / overshoot |")  # fmt: skip

@@ -47,6 +47,7 @@ int main() {
     if (cycle % 97 == 0) command[cycle % kAxes] = std::numeric_limits<float>::quiet_NaN();
     if (cycle % 89 == 0) command[(cycle + 1) % kAxes] = std::numeric_limits<float>::infinity();
     if (cycle % 83 == 0) command[(cycle + 2) % kAxes] = -1e30f;
+    state.stopped[1 % kRotors] = cycle >= 3 * kCycles / 4;  // the scalar cycle's stopped path
     mix.mix(state, command, 0.001f, out);
     hash = result_hash::add(hash, out);
     hash = result_hash::fnv1a(hash, state.previous, sizeof state.previous);

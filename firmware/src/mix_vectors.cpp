@@ -93,13 +93,40 @@ constexpr Case kCases[] = {
     {"px4_airmode1", mixer::Algorithm::Px4, mixer::Airmode::RollPitch},
     {"px4_airmode2", mixer::Algorithm::Px4, mixer::Airmode::RollPitchYaw},
     {"px4ca_airmode1", mixer::Algorithm::Px4Ca, mixer::Airmode::RollPitch},
+    {"prioritized", mixer::Algorithm::Prioritized, mixer::Airmode::Disabled},
+};
+constexpr int kCaseCount = sizeof kCases / sizeof kCases[0];
+
+// MIXER_ALGORITHM=Clip (Px4, Px4Ca, Prioritized): an image that links that algorithm alone
+// and mixes its cases only; without it, one Mixer type linking all, chosen by config.
+#if defined(MIXER_ALGORITHM)
+using FirmwareMixer = mixer::Mixer<kRotors, kAxes, mixer::Algorithm::MIXER_ALGORITHM>;
+constexpr bool linked(mixer::Algorithm a) { return a == mixer::Algorithm::MIXER_ALGORITHM; }
+#else
+using FirmwareMixer = mixer::Mixer<kRotors, kAxes>;
+constexpr bool linked(mixer::Algorithm) { return true; }
+#endif
+
+constexpr mixer::MixerConfig config_of(const Case& c) {
+  mixer::MixerConfig config{};
+  config.algorithm = c.algorithm;
+  config.airmode = c.airmode;
+  return config;
+}
+
+// The Mixer of case I: a constexpr object (in .rodata: tests/test_firmware.py reads nm),
+// built at compile time; the prioritized allocator's set-up is run-time code (its null
+// space), so that one is built on the stack.
+template <int I>
+struct CaseMixer {
+  static constexpr FirmwareMixer kMixer{kTables, config_of(kCases[I])};
 };
 
 #if defined(MIXER_TARGET)
 volatile std::uint32_t* const kSysTick = reinterpret_cast<volatile std::uint32_t*>(0xE000E010u);
 constexpr int kRepeats = 40;  // SysTick ticks at 25 MHz: one per 40 instructions
 
-std::uint32_t ticks_of(const mixer::Mixer<kRotors, kAxes>& mix, mixer::MixerState<kRotors>& state,
+std::uint32_t ticks_of(const FirmwareMixer& mix, mixer::MixerState<kRotors>& state,
                        const float (&command)[kAxes], mixer::MixResult<kRotors, kAxes>& out,
                        bool empty) {
   kSysTick[2] = 0u;  // CVR: restart from the reload value
@@ -112,6 +139,50 @@ std::uint32_t ticks_of(const mixer::Mixer<kRotors, kAxes>& mix, mixer::MixerStat
   return (start - end) & 0x00FFFFFFu;  // counts down
 }
 #endif
+
+// The test vectors through `mix`; prints the hash line (and on the target the instructions).
+void run_case(const Case& c, const FirmwareMixer& mix) {
+  mixer::MixerState<kRotors> state;
+  mixer::MixResult<kRotors, kAxes> out{};
+  std::uint64_t hash = result_hash::kStart;
+#if defined(MIXER_TARGET)
+  std::uint64_t total = 0u, worst = 0u;
+#endif
+  for (int k = 0; k < kVectors; ++k) {
+    state.stopped[1 % kRotors] = k >= kVectors / 2;  // the second half: rotor 1 failed
+    float command[kAxes];
+    command_of(k, command);
+    mix.mix(state, command, 0.0025f, out);
+    hash = result_hash::add(hash, out);
+#if defined(MIXER_TARGET)
+    mixer::MixResult<kRotors, kAxes> scratch{};
+    const std::uint32_t busy = ticks_of(mix, state, command, scratch, false);
+    const std::uint32_t idle = ticks_of(mix, state, command, scratch, true);
+    const std::uint64_t per_mix = (static_cast<std::uint64_t>(busy - idle) * 40u) / kRepeats;
+    total += per_mix;
+    worst = per_mix > worst ? per_mix : worst;
+#endif
+  }
+  print_line(c.name, " ", hash, 0u, true);
+#if defined(MIXER_TARGET)
+  print_line(c.name, " instructions ", total / kVectors, worst, false);
+#endif
+}
+
+template <int I>
+void run_cases() {
+  if constexpr (I < kCaseCount) {
+    if constexpr (linked(kCases[I].algorithm)) {
+      if constexpr (kCases[I].algorithm == mixer::Algorithm::Prioritized) {
+        const FirmwareMixer mix(kTables, config_of(kCases[I]));
+        run_case(kCases[I], mix);
+      } else {
+        run_case(kCases[I], CaseMixer<I>::kMixer);
+      }
+    }
+    run_cases<I + 1>();
+  }
+}
 
 }  // namespace
 
@@ -127,37 +198,7 @@ int run_vectors() {
   kSysTick[2] = 0u;
   kSysTick[0] = 0x5u;  // CSR: enable, processor clock, no interrupt
 #endif
-  for (const Case& c : kCases) {
-    mixer::MixerConfig config;
-    config.algorithm = c.algorithm;
-    config.airmode = c.airmode;
-    const mixer::Mixer<kRotors, kAxes> mix(kTables, config);
-    mixer::MixerState<kRotors> state;
-    mixer::MixResult<kRotors, kAxes> out{};
-    std::uint64_t hash = result_hash::kStart;
-#if defined(MIXER_TARGET)
-    std::uint64_t total = 0u, worst = 0u;
-#endif
-    for (int k = 0; k < kVectors; ++k) {
-      state.stopped[1 % kRotors] = k >= kVectors / 2;  // the second half: rotor 1 failed
-      float command[kAxes];
-      command_of(k, command);
-      mix.mix(state, command, 0.0025f, out);
-      hash = result_hash::add(hash, out);
-#if defined(MIXER_TARGET)
-      mixer::MixResult<kRotors, kAxes> scratch{};
-      const std::uint32_t busy = ticks_of(mix, state, command, scratch, false);
-      const std::uint32_t idle = ticks_of(mix, state, command, scratch, true);
-      const std::uint64_t per_mix = (static_cast<std::uint64_t>(busy - idle) * 40u) / kRepeats;
-      total += per_mix;
-      worst = per_mix > worst ? per_mix : worst;
-#endif
-    }
-    print_line(c.name, " ", hash, 0u, true);
-#if defined(MIXER_TARGET)
-    print_line(c.name, " instructions ", total / kVectors, worst, false);
-#endif
-  }
+  run_cases<0>();
   return 0;
 }
 

@@ -53,6 +53,34 @@ class Plant:
         k_flap: NDArray[np.float64],
     ) -> None: ...
     def set_wind(self, wind_world: NDArray[np.float64]) -> None: ...
+    def set_speed_scale(self, scale: float) -> None: ...
+
+class ControlLaw:
+    """sim.control_law.control_step in C++ (cpp/include/mixer_sim/control_law.hpp).
+
+    gains: the 14 floats of ControllerGains from rate to min_thrust, in field order;
+    source, inverse_scale: per table axis its physical axis and 1 / scale; sat_index: the
+    table position of each physical axis (-1: absent). step writes the M commands and the
+    desired attitude (4) in place; set_saturation applies windup_flags for the next cycle.
+    """
+
+    def __init__(
+        self, mass: float, gravity: float, inertia: list[float], gains: list[float],
+        source: list[int], inverse_scale: list[float], sat_index: list[int],
+        fully_actuated: bool, lateral_force: float, yaw_acceleration: float,
+    ) -> None: ...  # fmt: skip
+    def set_target(self, target: list[float], q_fixed: list[float] | None) -> None: ...
+    def step(
+        self, state: NDArray[np.float64], dt: float, command: NDArray[np.float64],
+        desired: NDArray[np.float64],
+    ) -> None: ...  # fmt: skip
+    def set_saturation(
+        self, saturation: NDArray[np.int8], motor_limit: NDArray[np.int8]
+    ) -> None: ...
+    @property
+    def velocity_integral(self) -> list[float]: ...
+    @property
+    def rate_integral(self) -> list[float]: ...
 
 # --- mixer (cpp/src/bindings/bind_mixer*.cpp, bind_output_model.cpp; docs/mixer.md) ---
 # (imports here, not at the top: this section is appended to a shared stub file)
@@ -93,7 +121,7 @@ def thrust_from_command(y: ArrayLike, f: ArrayLike) -> NDArray[np.float32]: ...
 def command_from_thrust(t: ArrayLike, f: ArrayLike) -> NDArray[np.float32]: ...
 
 class Mixer:
-    """The C++ mixer for N in [1, 12] rotors and M in [1, 6] axes (float32 inside).
+    """The C++ mixer for N in [1, 16] rotors and M in [1, 6] axes (float32 inside).
 
     axes: subset of ("roll", "pitch", "yaw", "fx", "fy", "thrust"), in that order;
     mix (N, M), effectiveness (M, N), output_min / output_max (N,), scales (M,) or None.
@@ -113,6 +141,8 @@ class Mixer:
     @property
     def axis_count(self) -> int: ...
     @property
+    def instance_axes(self) -> int: ...  # M of the C++ Mixer<N, M>: 4 if axis_count <= 4, else 6
+    @property
     def stopped(self) -> list[bool]: ...
     def __init__(
         self,
@@ -127,3 +157,13 @@ class Mixer:
     def mix_batch(self, commands: ArrayLike, dt: float = 0.0) -> MixBatch: ...
     def reset(self) -> None: ...
     def set_stopped(self, mask: int | Sequence[bool] | NDArray[np.bool_]) -> None: ...
+
+class FailoverMixer:
+    """mixer/failover.hpp: the healthy Mixer's tables, config and state, and one Mixer's
+    tables per rotor failure (failure[i]: rotor i failed); each cycle mixes with the one
+    the stopped mask selects (exactly one stopped rotor: its table; else the healthy)."""
+
+    def __init__(self, healthy: Mixer, failure: Sequence[Mixer]) -> None: ...
+    def mix_one(self, command: ArrayLike, dt: float = 0.0) -> MixOutput: ...
+    def reset(self) -> None: ...
+    def set_stopped(self, mask: Sequence[bool]) -> None: ...

@@ -2,10 +2,10 @@
 // prioritized allocator (docs/prioritized.md section 3), the same method as the numpy
 // reference python/mixer_py/mixer/reference_simplex.py. A x = b with lb <= x <= ub; a
 // tableau B^-1 A of at most R rows (the table's axes) and C columns (motors, scales,
-// thrust, phase-1 artificials). Nonbasic variables sit exactly on a bound; Bland's rule (the
-// lowest eligible column enters, the lowest basic index leaves on a tie) cannot cycle; one
-// iteration budget per cycle (`left`), spent by pivots and bound flips alike. No heap, no
-// exceptions, every loop bounded by R and C.
+// thrust, phase-1 artificials). Nonbasic variables sit exactly on a bound; Dantzig's rule,
+// then after a degenerate step Bland's (the lowest eligible column enters, the lowest basic
+// index leaves on a tie), which cannot cycle; one iteration budget per cycle (`left`),
+// spent by pivots and bound flips alike. No heap, no exceptions, loops bounded by R and C.
 #pragma once
 
 #include <cstdint>
@@ -64,15 +64,19 @@ void simplex_pivot(Simplex<R, C>& s, int p, int q) {
   s.pivoted = true;
 }
 
-// Bland: the lowest nonbasic column whose move lowers cost @ x; direction +1 (up) or -1
-// (down). -1 when there is none (optimal). cost: dim C.
+// The nonbasic column whose move lowers cost @ x: Dantzig's (the largest |reduced cost|),
+// or with `bland` the lowest such column; direction +1 (up) or -1 (down). -1 when there is
+// none (optimal). cost: dim C.
 template <int R, int C>
-int simplex_entering(const Simplex<R, C>& s, const float (&cost)[C], float& direction) {
+int simplex_entering(const Simplex<R, C>& s, const float (&cost)[C], bool bland,
+                     float& direction) {
   int costly[R];  // the rows whose basic variable has a cost (one, for a level)
   int count = 0;
   for (int i = 0; i < s.rows && i < R; ++i) {
     if (cost[s.basis[i]] != 0.0f) costly[count++] = i;
   }
+  int entering = -1;
+  float largest = 0.0f;
   for (int j = 0; j < s.cols; ++j) {
     if (s.basic[j] || !(s.lb[j] < s.ub[j])) {
       continue;
@@ -81,16 +85,17 @@ int simplex_entering(const Simplex<R, C>& s, const float (&cost)[C], float& dire
     for (int k = 0; k < count; ++k) {
       reduced -= cost[s.basis[costly[k]]] * s.t[costly[k]][j];
     }
-    if (reduced < -kCostTolerance && s.x[j] < s.ub[j]) {
-      direction = 1.0f;
-      return j;
-    }
-    if (reduced > kCostTolerance && s.x[j] > s.lb[j]) {
-      direction = -1.0f;
-      return j;
+    const bool up = reduced < -kCostTolerance && s.x[j] < s.ub[j];
+    const bool down = reduced > kCostTolerance && s.x[j] > s.lb[j];
+    const float gain = reduced < 0.0f ? -reduced : reduced;
+    if ((up || down) && gain > largest) {
+      largest = gain;
+      entering = j;
+      direction = up ? 1.0f : -1.0f;
+      if (bland) return j;
     }
   }
-  return -1;
+  return entering;
 }
 
 // The smallest pivot in the row of basic variable b: kPivotTolerance, or for a fixed
@@ -107,7 +112,7 @@ float pivot_tolerance(const Simplex<R, C>& s, int b) {
 // within it the largest pivot (ties: the lowest basic index), so that no pivot is a
 // rounding residue.
 template <int R, int C>
-void simplex_step(Simplex<R, C>& s, int q, float direction) {
+float simplex_step(Simplex<R, C>& s, int q, float direction) {
   float relaxed = s.ub[q] - s.lb[q];
   for (int i = 0; i < s.rows; ++i) {
     const float alpha = direction * s.t[i][q];
@@ -144,21 +149,24 @@ void simplex_step(Simplex<R, C>& s, int q, float direction) {
   }
   if (p < 0) {
     s.x[q] = direction > 0.0f ? s.ub[q] : s.lb[q];
-    return;
+    return best;
   }
   s.x[q] += direction * best;
   const int leaving = s.basis[p];
   s.x[leaving] = direction * s.t[p][q] > 0.0f ? s.lb[leaving] : s.ub[leaving];
   simplex_pivot(s, p, q);
+  return best;
 }
 
 // Minimizes cost @ x from the current feasible basis; false when the budget ran out first
-// (x is then feasible, not optimal).
+// (x is then feasible, not optimal). Dantzig's rule until the first degenerate step, then
+// Bland's, which cannot cycle: so the loop ends (before the budget, but for rounding).
 template <int R, int C>
 bool simplex_minimize(Simplex<R, C>& s, const float (&cost)[C]) {
+  bool bland = false;
   for (;;) {
     float direction = 0.0f;
-    const int q = simplex_entering(s, cost, direction);
+    const int q = simplex_entering(s, cost, bland, direction);
     if (q < 0) {
       return true;
     }
@@ -166,7 +174,7 @@ bool simplex_minimize(Simplex<R, C>& s, const float (&cost)[C]) {
       return false;
     }
     --s.left;
-    simplex_step(s, q, direction);
+    bland |= !(simplex_step(s, q, direction) > 0.0f);
   }
 }
 

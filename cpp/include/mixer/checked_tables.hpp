@@ -25,15 +25,15 @@ inline constexpr float kMaxRowSum = FLT_MAX / 4.0f;
 // The parts of MixerTables that the arithmetic reads, as checked copies.
 template <int N, int M>
 struct CheckedTables {
-  float mix[N][M];            // command units -> normalized thrust
-  float effectiveness[M][N];  // normalized thrust -> command units
-  float output_min[N];                       // in [-1, 1]
-  float output_max[N];                       // in [output_min, 1]
+  float mix[N][M] = {};            // command units -> normalized thrust
+  float effectiveness[M][N] = {};  // normalized thrust -> command units
+  float output_min[N] = {};        // in [-1, 1]
+  float output_max[N] = {};        // in [output_min, 1]
 };
 
 namespace detail {
 
-inline float finite_or_zero(float value, bool& valid) {
+constexpr float finite_or_zero(float value, bool& valid) {
   const bool finite = is_finite(value);
   valid &= finite;
   return finite ? value : 0.0f;
@@ -44,7 +44,7 @@ inline float finite_or_zero(float value, bool& valid) {
 // arrays: an Eigen matrix's checked element access would leave a run-time eigen_assert, and
 // with it the C library's assert, printf and heap, in a firmware image built without NDEBUG.)
 template <int R, int C>
-bool bound_rows(float (&m)[R][C]) {
+constexpr bool bound_rows(float (&m)[R][C]) {
   bool all = true;
   for (int r = 0; r < R; ++r) {
     float sum = 0.0f;
@@ -65,7 +65,7 @@ bool bound_rows(float (&m)[R][C]) {
 // Fills `checked` from `tables`; false (after MIXER_ENSURE reported it) if anything was
 // replaced, an axis entry is unknown or repeated, the mix is all zero or a scale is zero.
 template <int N, int M>
-bool check_tables(const MixerTables<N, M>& tables, CheckedTables<N, M>& checked) {
+constexpr bool check_tables(const MixerTables<N, M>& tables, CheckedTables<N, M>& checked) {
   bool finite = true;
   bool limits = true;
   for (int i = 0; i < N; ++i) {

@@ -55,6 +55,7 @@ MIXER_INLINE void mix_linear(const float (&columns)[M][N], const float (&demand)
 template <int N, int M>
 MIXER_INLINE void clip_mix(const float (&columns)[M][N], const float (&demand)[M],
                            const float (&lo)[N], const float (&hi)[N], float (&x)[N]) {
+  MIXER_UNROLL_SCALAR
   for (int i = 0; i < N; ++i) {
     float sum = columns[0][i] * demand[0];
     MIXER_UNROLL

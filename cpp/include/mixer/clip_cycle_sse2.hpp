@@ -1,6 +1,6 @@
 // The register-only clip cycle (SSE2): Mixer::mix()'s fast path for the common cycle (clip,
 // thrust model factor f = 0 so thrust = y, no slew, no stopped motor, valid dt), M == 4 and
-// N a multiple of 4. It must equal the portable cycle bit for bit: clip_mix (clip.hpp), the
+// any N (padded to a multiple of 4 with inert motors, padding.hpp). It must equal the portable cycle bit for bit: clip_mix (clip.hpp), the
 // state and output stores, motor_limit_codes (output_stage.hpp) and allocation_feedback
 // (feedback.hpp), each with the arithmetic of its portable loop in the same order per element.
 // Its gain is that y stays in registers from the clamp to the last store, where the portable
@@ -25,19 +25,34 @@
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
-// mix_columns: the mix by column (dim 4 x N), effectiveness_columns: the effectiveness by
-// column (dim N x 4), limits: thrust = command limits (f = 0); all 16-byte aligned (aligned
-// loads). sanitized, demand: dim 4, command units (sanitize.hpp). Writes state.previous,
-// state.initialised and every field of result except flags.
-template <int N>
-MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][N],
-                                  const float (&effectiveness_columns)[N][4],
-                                  const MotorLimits<N>& limits, const float (&sanitized)[4],
+// The first `count` (0..4) lanes of v to dst: a rotor count that is not a multiple of 4
+// ends in a partial block, whose padding lanes must not be stored.
+MIXER_INLINE void store_lanes(float* dst, __m128 v, int count) {
+  if (count == 4) {
+    _mm_storeu_ps(dst, v);
+  } else {
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, v);
+    std::memcpy(dst, lanes, sizeof(float) * static_cast<unsigned>(count));
+  }
+}
+
+// mix_columns: the mix by column (dim 4 x P), effectiveness_columns: the effectiveness by
+// column (dim P x 4), limits: thrust = command limits (f = 0); all 16-byte aligned (aligned
+// loads). P: N rounded up to a multiple of 4, the P - N padding motors inert (padding.hpp:
+// mix 0, limits 0, effectiveness -0 so that their products add nothing, -0 included).
+// sanitized, demand: dim 4, command units (sanitize.hpp). Writes state.previous,
+// state.initialised and every field of result except flags (dim N).
+template <int N, int P = N>
+MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][P],
+                                  const float (&effectiveness_columns)[P][4],
+                                  const MotorLimits<P>& limits, const float (&sanitized)[4],
                                   const float (&demand)[4], MixerState<N>& state,
                                   MixResult<N, 4>& result) {
-  constexpr int kBlocks = N / 4;
+  static_assert(P >= N && P % 4 == 0 && P - N < 4, "P: N rounded up to a multiple of 4");
+  constexpr int kBlocks = P / 4;
   // At least one slot: an explicit instantiation compiles this for any N (never called
-  // unless N % 4 == 0), and a zero-size array is ill-formed.
+  // unless P % 4 == 0), and a zero-size array is ill-formed.
   constexpr int kSlots = kBlocks > 0 ? kBlocks : 1;
   const __m128 d = _mm_loadu_ps(demand);
   const __m128 d0 = _mm_shuffle_ps(d, d, 0x00);
@@ -58,26 +73,29 @@ MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][N],
     const __m128 yb =
         _mm_min_ps(_mm_max_ps(sum, _mm_load_ps(limits.lo + i)), _mm_load_ps(limits.hi + i));
     y[b] = yb;
-    _mm_storeu_ps(state.previous + i, yb);
-    _mm_storeu_ps(result.outputs + i, yb);
-    _mm_storeu_ps(result.thrust + i, yb);
+    const int lanes = N - i < 4 ? N - i : 4;
+    store_lanes(state.previous + i, yb, lanes);
+    store_lanes(result.outputs + i, yb, lanes);
+    store_lanes(result.thrust + i, yb, lanes);
     // motor_limit_codes (its SSE2 form): -1 at lo, +1 at hi (+1 when both).
     const __m128i upper = _mm_castps_si128(_mm_cmpge_ps(yb, _mm_load_ps(limits.at_hi + i)));
     const __m128i lower = _mm_castps_si128(_mm_cmple_ps(yb, _mm_load_ps(limits.at_lo + i)));
     codes[b] = _mm_sub_epi32(_mm_andnot_si128(upper, lower), upper);
   }
   state.initialised = true;
-  int b = 0;
+  constexpr int kPairs = N / 8;  // blocks of 8 real codes: one 8-byte store each
   MIXER_UNROLL
-  for (; b + 2 <= kBlocks; b += 2) {
-    const __m128i words = _mm_packs_epi32(codes[b], codes[b + 1]);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(result.motor_limit + 4 * b),
+  for (int q = 0; q < kPairs; ++q) {
+    const __m128i words = _mm_packs_epi32(codes[2 * q], codes[2 * q + 1]);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(result.motor_limit + 8 * q),
                      _mm_packs_epi16(words, words));
   }
-  if (b < kBlocks) {
+  MIXER_UNROLL
+  for (int b = 2 * kPairs; b < kBlocks; ++b) {  // at most two: 4 and up to 3 more codes
     const __m128i words = _mm_packs_epi32(codes[b], codes[b]);
     const std::int32_t bytes = _mm_cvtsi128_si32(_mm_packs_epi16(words, words));
-    std::memcpy(result.motor_limit + 4 * b, &bytes, sizeof bytes);
+    const int count = N - 4 * b < 4 ? N - 4 * b : 4;
+    std::memcpy(result.motor_limit + 4 * b, &bytes, static_cast<unsigned>(count));
   }
   // allocation_feedback: effectiveness_times' even and odd partial sums in its order,
   // then the saturation codes as `above - below` from the compare masks.

@@ -25,17 +25,22 @@ struct MixerConfig {
   Group order[4] = {Group::Attitude, Group::Thrust, Group::Yaw, Group::Force};  // a permutation
 };
 
-// True for a finite float, by its bit pattern: immune to -ffinite-math-only.
-inline bool is_finite(float value) {
+// True for a finite float, by its bit pattern: immune to -ffinite-math-only. constexpr
+// (a Mixer can be built at compile time, mix.hpp): GCC and Clang's __builtin_bit_cast.
+constexpr bool is_finite(float value) {
+#if defined(__GNUC__) || defined(__clang__)
+  const auto bits = __builtin_bit_cast(std::uint32_t, value);
+#else
   std::uint32_t bits = 0;
   std::memcpy(&bits, &value, sizeof bits);
+#endif
   return (bits & 0x7f800000u) != 0x7f800000u;
 }
 
 namespace detail {
 
 // Clamps `value` into [lo, hi]; a non-finite value becomes `fallback`. False if it changed.
-inline bool ensure_range(float& value, float lo, float hi, float fallback, const char* message) {
+constexpr bool ensure_range(float& value, float lo, float hi, float fallback, const char* message) {
   const bool finite = is_finite(value);
   const bool valid = finite && value >= lo && value <= hi;
   if (MIXER_ENSURE(valid, message)) {
@@ -48,7 +53,7 @@ inline bool ensure_range(float& value, float lo, float hi, float fallback, const
 }  // namespace detail
 
 // Makes every field of `config` valid, clamping offenders; false if anything was changed.
-inline bool validate_config(MixerConfig& config) {
+constexpr bool validate_config(MixerConfig& config) {
   bool valid = true;
   const auto algorithm = static_cast<std::uint8_t>(config.algorithm);
   if (!MIXER_ENSURE(algorithm <= 3u, "algorithm must be Clip, Px4, Px4Ca or Prioritized")) {
@@ -78,7 +83,7 @@ inline bool validate_config(MixerConfig& config) {
     seen |= bit < 4u ? 1u << bit : 16u;
   }
   if (!MIXER_ENSURE(seen == 15u, "order must be a permutation of the four groups")) {
-    const MixerConfig defaults;
+    const MixerConfig defaults{};
     for (int k = 0; k < 4; ++k) {
       config.order[k] = defaults.order[k];
     }

@@ -7,6 +7,8 @@
 // errno-setting sqrtf for negative arguments, which drags errno into a firmware image.
 #pragma once
 
+#include "mixer/constexpr_sqrt.hpp"
+
 // Only where the target has a fused multiply-add (a Cortex-M4F, x86 with -mfma): GCC does
 // not inline across different optimize settings, so elsewhere the region would only cost.
 #if defined(__ARM_FEATURE_FMA) || defined(__FMA__)
@@ -28,9 +30,11 @@
 namespace mixer {
 
 MIXER_FP_STRICT_BEGIN
-// sqrt(x), correctly rounded (IEEE 754), NaN for x < 0: one instruction on an FPU that has
-// it (vsqrt.f32 on a Cortex-M4F, no errno call), the built-in elsewhere.
-inline float sqrt_strict(float x) {
+namespace detail {
+// The run-time square root: one instruction on an FPU that has it (vsqrt.f32 on a
+// Cortex-M4F, no errno call), the built-in elsewhere. (An asm statement may not appear in
+// a C++17 constexpr function: hence a function of its own.)
+inline float sqrt_run_time(float x) {
 #if defined(__GNUC__) && defined(__ARM_FP) && (__ARM_FP & 4)
   float root;
   __asm("vsqrt.f32 %0, %1" : "=t"(root) : "t"(x));
@@ -38,6 +42,19 @@ inline float sqrt_strict(float x) {
 #else
   return __builtin_sqrtf(x);
 #endif
+}
+}  // namespace detail
+
+// sqrt(x), correctly rounded (IEEE 754), NaN for x < 0, at run time and in a constant
+// expression (constexpr_sqrt.hpp, exact too), so a Mixer built at compile time holds the
+// same floats as one built at start-up.
+constexpr float sqrt_strict(float x) {
+#if defined(__GNUC__) || defined(__clang__)
+  if (__builtin_is_constant_evaluated()) {
+    return detail::sqrt_constexpr(x);
+  }
+#endif
+  return detail::sqrt_run_time(x);
 }
 MIXER_FP_STRICT_END
 

@@ -7,7 +7,9 @@
 // step drops the active row whose multiplier reaches 0 first; the dual objective rises at
 // every step, so degenerate vertices cannot make it cycle. At most k rows are active; one
 // Cholesky solve of their Gram matrix per iteration. A failed rotor (lo = hi) is two rows.
-// If the cycle's iteration budget runs out first, the feasible u0 is kept. No heap.
+// A row dependent on the active ones and violated by rounding only (float32, at a vertex
+// of the active rows) counts as met. If the cycle's iteration budget runs out first, the
+// feasible u0 is kept. No heap.
 #pragma once
 
 #include "mixer/fp_strict.hpp"
@@ -20,6 +22,7 @@ namespace mixer {
 inline constexpr float kViolationTolerance = 1e-6f;  // row violated by less (over |row|): met
 inline constexpr float kDependenceTolerance = 1e-4f;  // |z| below this (over |row|): dependent
 inline constexpr float kNoStep = 3.0e38f;             // "infinite" step length
+inline constexpr float kRoundingViolation = 1e-5f;    // (over |row|) a dependent row: met
 
 template <int N>
 struct DualActiveSet {
@@ -63,18 +66,23 @@ bool active_solve(const DualActiveSet<N>& q, const float (&v)[N], float (&r)[N])
   return true;
 }
 
-// The most violated inactive row, or -1 when w meets every row.
+// The most violated inactive row, or -1 when w meets every row. Rows i and N + i are Z_i
+// and -Z_i (least_distance_tiebreak): one product per motor serves both.
 template <int N>
 int most_violated(const DualActiveSet<N>& q, const float (&w)[N]) {
   int worst = -1;
   float most = -kViolationTolerance;
-  for (int r = 0; r < 2 * N; ++r) {
-    if (q.is_active[r] || !(q.norm[r] > 0.0f)) continue;
-    float value = -q.bound[r];
-    for (int c = 0; c < q.k; ++c) value += q.row[r][c] * w[c];
-    if (value / q.norm[r] < most) {
-      most = value / q.norm[r];
-      worst = r;
+  for (int i = 0; i < N; ++i) {
+    if (!(q.norm[i] > 0.0f)) continue;
+    float zw = 0.0f;
+    for (int c = 0; c < q.k; ++c) zw += q.row[i][c] * w[c];
+    for (int side = 0; side < 2; ++side) {
+      const int r = side == 0 ? i : N + i;
+      const float value = (side == 0 ? zw : -zw) - q.bound[r];
+      if (!q.is_active[r] && value < most * q.norm[r]) {  // value / norm < most, norm > 0
+        most = value / q.norm[r];
+        worst = r;
+      }
     }
   }
   return worst;
@@ -111,7 +119,11 @@ bool add_row(DualActiveSet<N>& q, int add, float (&w)[N], int& left) {
       }
     }
     const float step = full < partial ? full : partial;
-    if (!(step < kNoStep)) return false;
+    if (!(step < kNoStep)) {  // no step: the row depends on the active ones
+      // violated by rounding only (w a vertex of the active rows): met; it stays out
+      q.is_active[add] = slack >= -kRoundingViolation * q.norm[add];
+      return q.is_active[add];
+    }
     for (int a = 0; a < q.size; ++a) q.mult[a] -= step * r[a];
     multiplier += step;
     for (int c = 0; c < q.k && moves; ++c) w[c] += step * z[c];

@@ -25,21 +25,24 @@ inline constexpr float kMotorLimitTolerance = 1e-6f;
 // 16-byte aligned so that the vectorized loops load them whole.
 template <int N>
 struct MotorLimits {
-  alignas(16) float lo[N];    // max(output_min, t_idle); a reversible rotor (output_min < 0): no idle
-  alignas(16) float hi[N];    // output_max
-  alignas(16) float y_lo[N];  // command at lo (exactly y_idle where idle is the limit)
-  alignas(16) float y_hi[N];  // command at hi
-  alignas(16) float at_lo[N];  // lo + kMotorLimitTolerance: thrust at or below it, motor_limit -1
-  alignas(16) float at_hi[N];  // hi - kMotorLimitTolerance: thrust at or above it, motor_limit +1
+  // lo: max(output_min, t_idle); a reversible rotor (output_min < 0): no idle
+  alignas(16) float lo[N] = {};
+  alignas(16) float hi[N] = {};    // output_max
+  alignas(16) float y_lo[N] = {};  // command at lo (exactly y_idle where idle is the limit)
+  alignas(16) float y_hi[N] = {};  // command at hi
+  // at_lo: lo + kMotorLimitTolerance: thrust at or below it, motor_limit -1; at_hi: hi -
+  // kMotorLimitTolerance: thrust at or above it, motor_limit +1
+  alignas(16) float at_lo[N] = {};
+  alignas(16) float at_hi[N] = {};
 };
 
 // output_min, output_max: dim N, normalized thrust; idle: y_idle; f: thrust model factor.
 template <int N>
-MotorLimits<N> make_motor_limits(const float (&output_min)[N], const float (&output_max)[N],
-                                 float idle, float f) {
+constexpr MotorLimits<N> make_motor_limits(const float (&output_min)[N],
+                                           const float (&output_max)[N], float idle, float f) {
   static_assert(N >= 1 && N <= kMaxRotors, "rotor count must be in [1, 16]");
   const float t_idle = thrust_from_command(idle, f);  // section 4.2
-  MotorLimits<N> limits;
+  MotorLimits<N> limits{};
   for (int i = 0; i < N; ++i) {
     const bool idle_applies = output_min[i] >= 0.0f && t_idle > output_min[i];
     const float hi = output_max[i];

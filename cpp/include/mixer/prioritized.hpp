@@ -16,6 +16,8 @@
 #include "mixer/config.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/least_distance.hpp"
+#include "mixer/prioritized_levels.hpp"
+#include "mixer/prioritized_start.hpp"
 #include "mixer/prioritized_tables.hpp"
 #include "mixer/simplex_refactor.hpp"
 #include "mixer/simplex_start.hpp"
@@ -35,64 +37,6 @@ struct PrioritizedOutput {
 };
 
 namespace detail {
-
-template <int N, int M>
-using LpSimplex = Simplex<M, N + 4 + M>;  // R = M rows, C = N + 4 columns + M artificials
-
-// Level 3: t as close to d_t as the earlier levels allow, then fixed there.
-template <int R, int C>
-bool thrust_level(Simplex<R, C>& s, int column, float d_t) {
-  bool ok = true;
-  if (s.x[column] > d_t) {
-    s.lb[column] = d_t;
-    ok = simplex_optimize(s, column, 1.0f);
-  } else if (s.x[column] < d_t) {
-    s.ub[column] = d_t;
-    ok = simplex_optimize(s, column, -1.0f);
-  }
-  if (ok) {
-    simplex_refactor(s);
-    s.lb[column] = s.ub[column] = s.x[column];
-  }
-  return ok;
-}
-
-// Levels 1, 2, 4, 5: a group's scale maximized, then held (reserve: only at min(its
-// maximum, r), so that a later level may raise it). In the LP each scale is carried as
-// sigma = s |d_g| in [0, |d_g|] (|d_g| = max_j |d_j|: a column of entries up to 1), so that
-// a small demand keeps pivots well above rounding; r is in the same units.
-template <int R, int C>
-bool scale_level(Simplex<R, C>& s, int column, float top, float r) {
-  if (!simplex_optimize(s, column, -1.0f)) {
-    return false;
-  }
-  simplex_refactor(s);
-  float best = s.x[column];
-  best = best < 0.0f ? 0.0f : (best > top ? top : best);
-  s.lb[column] = best < r ? best : r;
-  s.ub[column] = best <= r ? best : s.ub[column];
-  return true;
-}
-
-// Every level in the configured order (docs/prioritized.md section 1). size: |d_g| per
-// scale (0: no demand, no level); r: the yaw reserve in sigma units.
-template <int R, int C>
-bool run_levels(Simplex<R, C>& s, int n, const MixerConfig& config, const float (&size)[3],
-                bool has_thrust, float d_t, float r) {
-  bool yaw_seen = false;
-  for (const Group g : config.order) {
-    if (g == Group::Thrust) {
-      const bool reserve = !yaw_seen && config.yaw_reserve > 0.0f && size[kScaleYaw] > 0.0f;
-      if (reserve && !scale_level(s, n + kScaleYaw, size[kScaleYaw], r)) return false;
-      if (has_thrust && !thrust_level(s, n + kThrustOffset, d_t)) return false;
-      continue;
-    }
-    yaw_seen |= g == Group::Yaw;
-    const int k = g == Group::Attitude ? kScaleAttitude : (g == Group::Yaw ? kScaleYaw : kScaleForce);
-    if (size[k] > 0.0f && !scale_level(s, n + k, size[k], size[k])) return false;
-  }
-  return true;
-}
 
 // The LP of one cycle, before phase 1 (the header comment): the used table rows, every
 // scale with a demand held at 0 (its size |d_g| > 0) and the others at 1 (a zero column),
@@ -123,22 +67,6 @@ void load_lp(const float (&effectiveness_columns)[N][M], const PrioritizedTables
   s.lb[N + kThrustOffset] = 0.0f;
   s.ub[N + kThrustOffset] = t_max;
   for (int c = 0; c < N + 4; ++c) s.x[c] = s.lb[c];
-}
-
-// After phase 1: T_hi raised to T_0 when that is higher, the scales with a demand
-// released to [0, |d_g|], then every level. False when the budget ran out.
-template <int N, int M>
-bool optimize_levels(const PrioritizedTables<N, M>& p, const MixerConfig& config,
-                     const float (&demand)[M], const float (&size)[3], LpSimplex<N, M>& s) {
-  const int t = N + kThrustOffset;
-  const float d_t = p.thrust >= 0 ? demand[p.thrust] : 0.0f;
-  const float t_hi = d_t + config.budget * (1.0f - d_t);
-  const bool ok = s.x[t] > t_hi ? simplex_optimize(s, t, 1.0f) : true;
-  s.ub[t] = s.x[t] > t_hi ? s.x[t] : t_hi;
-  for (int g = 0; g < 3; ++g) s.ub[N + g] = size[g] > 0.0f ? size[g] : s.ub[N + g];
-  const float yaw = size[kScaleYaw];
-  const float r = config.yaw_reserve < yaw ? config.yaw_reserve : yaw;
-  return ok && run_levels(s, N, config, size, p.thrust >= 0, d_t, r);
 }
 
 // target = P (E u): the mix of what u achieves (dim N).
@@ -177,13 +105,20 @@ MIXER_NOINLINE PrioritizedOutput<N> prioritized_mix(
   s.left = kPrioritizedIterationCap;
   float size[3] = {0.0f, 0.0f, 0.0f};
   detail::load_lp(effectiveness_columns, p, demand, lo, hi, s, size);
-  const SimplexStart start = simplex_start(s, N + 4);
+  const bool crashed = crash_start(p.start, s, N, 3);
+  const SimplexStart start = crashed ? SimplexStart::Feasible : simplex_start(s, N + 4);
   if (start != SimplexStart::Feasible) {
     out.flags = start == SimplexStart::Infeasible ? kFlagAllocationInfeasible : kFlagIterationCap;
     return out;  // the clip output
   }
-  const bool ok = detail::optimize_levels(p, config, demand, size, s);
   float u[N];
+  bool done = false;
+  const detail::RestAtBest<N, M> rest{mix_columns, p, demand, size, lo, hi, u};
+  const bool ok = detail::optimize_levels(config, rest, s, done);
+  if (done) {
+    for (int i = 0; i < N; ++i) out.x[i] = u[i];
+    return out;  // P a* inside the limits: the tie-break's answer
+  }
   for (int i = 0; i < N; ++i) u[i] = s.x[i] > lo[i] ? (s.x[i] < hi[i] ? s.x[i] : hi[i]) : lo[i];
   float target[N];
   detail::mix_of_achieved(mix_columns, effectiveness_columns, u, target);

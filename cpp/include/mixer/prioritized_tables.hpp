@@ -7,6 +7,7 @@
 
 #include "mixer/fp_strict.hpp"
 #include "mixer/null_space.hpp"
+#include "mixer/prioritized_start.hpp"
 #include "mixer/tables.hpp"
 
 MIXER_FP_STRICT_BEGIN
@@ -28,6 +29,7 @@ struct PrioritizedTables {
   int thrust = -1;           // table column of thrust, -1 if absent
   int yaw = -1;              // table column of yaw, -1 if absent
   NullSpace<N> null_space;
+  CrashBasis<M, N + 4> start;  // the stored feasible start (prioritized_start.hpp)
 };
 
 // columns: the effectiveness by column (dim N x M); axes: the table's (dim M).
@@ -54,6 +56,15 @@ PrioritizedTables<N, M> make_prioritized_tables(const float (&columns)[N][M],
     }
   }
   p.null_space = make_null_space<N, M>(columns);
+  float a[M][N + 4] = {};  // the LP rows without the scale columns (prioritized.hpp)
+  int thrust_row = -1;
+  for (int r = 0; r < p.rows; ++r) {
+    const int j = p.lp_column[r];
+    for (int i = 0; i < N; ++i) a[r][i] = columns[i][j];
+    thrust_row = p.offset[j] == kThrustOffset ? r : thrust_row;
+    a[r][N + kThrustOffset] = p.offset[j] == kThrustOffset ? -1.0f : 0.0f;
+  }
+  p.start = make_crash_basis(a, p.rows, thrust_row, N + kThrustOffset, N);
   return p;
 }
 

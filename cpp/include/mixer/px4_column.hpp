@@ -31,26 +31,27 @@ inline constexpr float kPx4CaMinEntry = 0.2f;
 // up = -FLT_MAX, down = FLT_MAX and divisor 1: its terms have the ignored signs.
 template <int N>
 struct Px4Column {
-  alignas(16) float v[N];         // the mix column
-  alignas(16) float safe[N];      // v_i, or 1 where skipped (the divisor)
-  alignas(16) float up[N];        // the bound whose excess raises the gain (see above)
-  alignas(16) float down[N];      // the bound whose excess lowers it
-  alignas(16) float up_yaw[N];    // the same with mix_yaw's raised upper limit
-  alignas(16) float down_yaw[N];  // (px4_yaw_limit)
+  alignas(16) float v[N] = {};         // the mix column
+  alignas(16) float safe[N] = {};      // v_i, or 1 where skipped (the divisor)
+  alignas(16) float up[N] = {};        // the bound whose excess raises the gain (see above)
+  alignas(16) float down[N] = {};      // the bound whose excess lowers it
+  alignas(16) float up_yaw[N] = {};    // the same with mix_yaw's raised upper limit
+  alignas(16) float down_yaw[N] = {};  // (px4_yaw_limit)
 };
 
 // mix_yaw's raised upper limit of one motor: hi + headroom (px4) or hi + headroom (hi - lo)
 // (px4-ca: a share of the output range). lo, hi: output_min, output_max.
-inline float px4_yaw_limit(float lo, float hi, float headroom, bool control_allocator) {
+constexpr float px4_yaw_limit(float lo, float hi, float headroom, bool control_allocator) {
   return control_allocator ? hi + headroom * (hi - lo) : hi + headroom;
 }
 
 // v: the mix column, lo, hi: output_min, output_max (dim N); min_entry: kPx4MinEntry or
 // kPx4CaMinEntry.
 template <int N>
-Px4Column<N> make_px4_column(const float (&v)[N], const float (&lo)[N], const float (&hi)[N],
-                             float min_entry, float headroom, bool control_allocator) {
-  Px4Column<N> column;
+constexpr Px4Column<N> make_px4_column(const float (&v)[N], const float (&lo)[N],
+                                       const float (&hi)[N], float min_entry, float headroom,
+                                       bool control_allocator) {
+  Px4Column<N> column{};
   for (int i = 0; i < N; ++i) {
     const bool usable = std::fabs(v[i]) >= min_entry;
     const bool positive = v[i] > 0.0f;

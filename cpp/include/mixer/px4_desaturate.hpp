@@ -23,6 +23,20 @@ namespace mixer {
 template <int N>
 MIXER_INLINE float desaturation_gain(const float (&v_safe)[N], const float (&x)[N],
                                      const float (&up)[N], const float (&down)[N]) {
+#if !defined(__SSE2__)
+  // No SIMD (a Cortex-M): one minimum and one maximum in registers, unrolled (min and max
+  // are exact: the same floats as the four lanes below).
+  float lowest = 0.0f;
+  float highest = 0.0f;
+  MIXER_UNROLL
+  for (int i = 0; i < N; ++i) {
+    const float raise = (up[i] - x[i]) / v_safe[i];
+    const float lower = (down[i] - x[i]) / v_safe[i];
+    highest = raise > highest ? raise : highest;
+    lowest = lower < lowest ? lower : lowest;
+  }
+  return lowest + highest;
+#endif
   constexpr int kBlocks = N / 4;
   alignas(16) float k_lo[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   alignas(16) float k_hi[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -51,27 +65,36 @@ MIXER_INLINE float desaturation_gain(const float (&v_safe)[N], const float (&x)[
 // x += k v, dim N.
 template <int N>
 MIXER_INLINE void add_scaled(float (&x)[N], const float (&v)[N], float k) {
+  MIXER_UNROLL_SCALAR
   for (int i = 0; i < N; ++i) {
     x[i] += k * v[i];
   }
 }
 
 // minimize_saturation: x += k1 v, then x += (k2 = half the remaining gain) v, which
-// balances the saturation when max(x) - min(x) exceeds hi - lo. kReduceOnly: leave x
+// balances the saturation when max(x) - min(x) exceeds hi - lo. reduce_only: leave x
 // unchanged if k1 > 0. k1 = 0 means x stays and so k2 = 0 too: skipped. (This one branch
 // per step stays: skipping the second gain shortens the dependent chain, which costs more
-// than the occasional misprediction.) kYaw: the bounds with mix_yaw's raised upper limit.
-template <bool kReduceOnly, bool kYaw, int N>
-MIXER_INLINE void desaturate(const Px4Column<N>& column, float (&x)[N]) {
-  const float(&up)[N] = kYaw ? column.up_yaw : column.up;
-  const float(&down)[N] = kYaw ? column.down_yaw : column.down;
+// than the occasional misprediction.) up, down: column.up, .down, or with mix_yaw's raised
+// upper limit column.up_yaw, .down_yaw.
+template <int N>
+MIXER_INLINE_SIMD void desaturate_step(const Px4Column<N>& column, const float (&up)[N],
+                                       const float (&down)[N], bool reduce_only, float (&x)[N]) {
   const float k1 = desaturation_gain(column.safe, x, up, down);
-  if (k1 == 0.0f || (kReduceOnly && k1 > 0.0f)) {
+  if (k1 == 0.0f || (reduce_only && k1 > 0.0f)) {
     return;
   }
   add_scaled(x, column.v, k1);
   const float k2 = 0.5f * desaturation_gain(column.safe, x, up, down);
   add_scaled(x, column.v, k2);
+}
+
+// One step with its settings fixed (one out-of-line copy of the step for all of them on a
+// Cortex-M: desaturate_step).
+template <bool kReduceOnly, bool kYaw, int N>
+MIXER_INLINE void desaturate(const Px4Column<N>& column, float (&x)[N]) {
+  desaturate_step(column, kYaw ? column.up_yaw : column.up, kYaw ? column.down_yaw : column.down,
+                  kReduceOnly, x);
 }
 
 // x += d col(a), and desaturate(col(a), ...), for an axis the table may lack (nullptr).
@@ -102,7 +125,11 @@ MIXER_INLINE void px4_mix(const Px4Columns<N>& columns, const float (&demand)[kM
   const Px4Column<N>* const fx = columns.column[static_cast<int>(Axis::ForceX)];
   const Px4Column<N>* const fy = columns.column[static_cast<int>(Axis::ForceY)];
   const Px4Column<N>* const thrust = columns.column[static_cast<int>(Axis::Thrust)];
+#if defined(__SSE2__)
   alignas(16) float x[N];
+#else
+  float(&x)[N] = out;  // no vectorizer to reassure: one array less on a Cortex-M's stack
+#endif
   for (int i = 0; i < N; ++i) {
     x[i] = 0.0f;
   }
@@ -132,9 +159,11 @@ MIXER_INLINE void px4_mix(const Px4Columns<N>& columns, const float (&demand)[kM
     }
     desaturate_axis<true>(thrust, x);
   }
+#if defined(__SSE2__)
   for (int i = 0; i < N; ++i) {
     out[i] = x[i];
   }
+#endif
 }
 
 MIXER_FP_STRICT_END

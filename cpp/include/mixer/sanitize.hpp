@@ -38,6 +38,7 @@ MIXER_INLINE std::uint32_t sanitize_command(const float (&command)[M], const flo
   }
 #endif
   std::uint32_t invalid = 0u;
+  MIXER_UNROLL_SCALAR
   for (int j = 0; j < M; ++j) {
     // On the bit pattern, branch-free: a non-finite entry (exponent all ones) becomes +0.
     std::uint32_t bits = 0u;

@@ -75,9 +75,12 @@ SimplexStart simplex_start(Simplex<R, C>& s, int n) {
       simplex_pivot(s, p, q);
     }
   }
+  bool kept = false;  // an artificial left basic (its row empty): the columns stay
   for (int j = n; j < s.cols; ++j) {
     s.x[j] = s.lb[j] = s.ub[j] = 0.0f;
+    kept |= s.basic[j];
   }
+  s.cols = kept ? s.cols : n;  // fixed at 0 and nonbasic: no longer pivoted
   return SimplexStart::Feasible;
 }
 

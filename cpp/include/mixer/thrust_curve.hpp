@@ -14,12 +14,12 @@ MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
 // y: motor command in [-1, 1]; f: thrust model factor in [0, 1]. Returns t in [-1, 1].
-inline float thrust_from_command(float y, float f) {
+constexpr float thrust_from_command(float y, float f) {
   return y * (f * std::fabs(y) + (1.0f - f));
 }
 
 // t: normalized thrust in [-1, 1]; f in [0, 1]. Returns the command y in [-1, 1].
-inline float command_from_thrust(float t, float f) {
+constexpr float command_from_thrust(float t, float f) {
   const float linear = 1.0f - f;
   const float denominator = linear + sqrt_strict(linear * linear + 4.0f * f * std::fabs(t));
   // The denominator is 0 only for f = 1 and t = 0, where y = 0. In float32 the quotient

@@ -46,6 +46,24 @@
 #define MIXER_UNROLL
 #endif
 
+// Full unrolling of a loop where the target has no SIMD (a Cortex-M): straight-line code with
+// the values in registers, where a loop of a few trips spends as many instructions on its
+// counter and on stores and reloads as on the arithmetic. (On x86 such loops vectorize.)
+#if defined(__SSE2__)
+#define MIXER_UNROLL_SCALAR
+#else
+#define MIXER_UNROLL_SCALAR MIXER_UNROLL
+#endif
+
+// A step that runs several times per cycle (px4's desaturation): inlined where SSE2 makes
+// each copy short, one out-of-line copy on a Cortex-M (seven inlined copies of its scalar
+// loops would cost kilobytes of flash for a few call instructions saved).
+#if defined(__SSE2__)
+#define MIXER_INLINE_SIMD MIXER_INLINE
+#else
+#define MIXER_INLINE_SIMD MIXER_NOINLINE
+#endif
+
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 

@@ -35,6 +35,7 @@ struct PlantModel {
   Eigen::Matrix<bool, N, 1> reversible;                 // accepts commands in [-1, 1]
   Scalar thrust_model_factor;                           // f of t = f y^2 + (1 - f) y
   AeroModel<Scalar, N> aero{};                          // drag, inflow, lift, flapping
+  Scalar speed_scale = Scalar(1);  // reachable share of omega_max: battery sag (V / V_full)
 };
 
 template <typename Scalar, int N>
@@ -54,7 +55,7 @@ struct Disturbance {
 };
 
 // Commanded speed (rad/s) of motor commands y: t = f y^2 + (1 - f) y (odd-symmetric),
-// omega_cmd = sign(t) omega_max sqrt(|t|), clamped to [omega_min, omega_max].
+// omega_cmd = sign(t) speed_scale omega_max sqrt(|t|), clamped to [omega_min, omega_max].
 template <typename Scalar, int N>
 Eigen::Matrix<Scalar, N, 1> speed_from_command(const PlantModel<Scalar, N>& model,
                                                const Eigen::Matrix<Scalar, N, 1>& command) {
@@ -64,8 +65,8 @@ Eigen::Matrix<Scalar, N, 1> speed_from_command(const PlantModel<Scalar, N>& mode
     const Scalar lo = model.reversible(i) ? Scalar(-1) : Scalar(0);
     const Scalar y = command(i) < lo ? lo : (command(i) > Scalar(1) ? Scalar(1) : command(i));
     const Scalar t = y * (f * std::abs(y) + (Scalar(1) - f));
-    const Scalar w = (t < Scalar(0) ? Scalar(-1) : Scalar(1)) * model.omega_max(i) *
-                     std::sqrt(std::abs(t));
+    const Scalar w = (t < Scalar(0) ? Scalar(-1) : Scalar(1)) * model.speed_scale *
+                     model.omega_max(i) * std::sqrt(std::abs(t));
     speed(i) = std::min(std::max(w, model.omega_min(i)), model.omega_max(i));
   }
   return speed;

@@ -1,5 +1,5 @@
 // Binds mixer/mix.hpp as mixer_py._core.Mixer: a mixer built at run time from numpy tables
-// (docs/mixer.md), N in [1, 12] rotors and M in [1, 6] axes, with its result types MixOutput
+// (docs/mixer.md), N in [1, 16] rotors and M in [1, 6] axes, with its result types MixOutput
 // and MixBatch. The store it wraps, its construction and its cycles: mixer_store.hpp. A
 // violated MIXER_ENSURE precondition (ensure.hpp) raises ValueError, as user input does.
 #include <pybind11/pybind11.h>
@@ -62,7 +62,7 @@ void bind_mixer(py::module_& m) {
   m.attr("MixOutput") = one;
   m.attr("MixBatch") = batch;
 
-  py::class_<Store> c(m, "Mixer", "C++ mixer (docs/mixer.md): N in [1, 12], M in [1, 6]");
+  py::class_<Store> c(m, "Mixer", "C++ mixer (docs/mixer.md): N in [1, 16], M in [1, 6]");
   c.def(py::init(&mixer_binding::make_store), "axes"_a, "mix"_a, "effectiveness"_a,
         "output_min"_a, "output_max"_a, "scales"_a = py::none());
   c.def(
@@ -84,6 +84,9 @@ void bind_mixer(py::module_& m) {
   });
   c.def_property_readonly("rotor_count", [](const Store& s) { return s.n; });
   c.def_property_readonly("axis_count", [](const Store& s) { return s.m; });
+  c.def_property_readonly(
+      "instance_axes", [](const Store& s) { return s.width; },
+      "M of the Mixer<N, M> that runs: 4 for tables of at most 4 axes, else 6");
   c.def_property(
       "algorithm", [](const Store& s) { return kAlgorithms[static_cast<int>(s.config.algorithm)]; },
       [](Store& s, const std::string& a) {

@@ -1,116 +1,99 @@
 // Runs cycles of mixer/mix.hpp on a Mixer's store (mixer_store.hpp): mix_one and mix_batch.
-// N is a template parameter in C++, so one row loop is stamped out per N in [1, 12] and
-// picked from a table of 12 function pointers; M is always the padded six (mixer_store.hpp).
-// 72 (N, M) instantiations of the Eigen code took about 80 s to compile on a 2-core machine,
-// these 12 about 40 s.
+// The row loop of the store's (N, M) (mixer_rows.hpp) runs without the GIL, on the commands
+// as given (float32) or converted row by row (any other dtype, read as float64), and writes
+// into the result arrays allocated here: no copy of the commands, none of the results.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <string>
-#include <utility>
 
-#include "mixer/mix.hpp"
+#include "mixer_rows.hpp"
 #include "mixer_store.hpp"
 
 namespace mixer_binding {
 namespace {
 
-struct Rows {  // K commands in, K results out, row-major
-  const float* commands;
-  py::ssize_t count;
-  float dt;
-  float *outputs, *thrust, *achieved, *unallocated;
-  std::int8_t *saturation, *motor_limit;
-  std::uint32_t* flags;
+// The loop of Mixer<n, width>: 4 tables of 8 (mixer_rows.hpp), built once.
+RunRows row_loop(int width, int n) {
+  static const std::array<RowTable, 4> loops{rows_4_small(), rows_4_large(), rows_6_small(),
+                                             rows_6_large()};
+  const std::size_t table = (width == 4 ? 0u : 2u) + (n > 8 ? 1u : 0u);
+  return loops[table][static_cast<std::size_t>((n - 1) % 8)];
+}
+
+// Commands of shape (M,) or (K, M): float32 as they are (contiguous), any other numeric dtype
+// as float64, converted to float32 in the row loop (mixer_rows.hpp: to_float).
+struct Commands {
+  Floats f32{Shape{0}};
+  Doubles f64{Shape{0}};
+  bool single = false;
+  const py::array& array() const { return single ? static_cast<const py::array&>(f32) : f64; }
 };
 
-template <int N>
-void run_rows(Store& s, const Rows& r) {
-  constexpr int M = mixer::kMaxAxes;
-  mixer::MixerTables<N, M> t{};
-  std::memcpy(t.axes, s.t.axes, sizeof t.axes);
-  std::memcpy(t.scales, s.t.scales, sizeof t.scales);
-  for (int i = 0; i < N; ++i) {
-    std::memcpy(t.mix[i], s.t.mix[i], sizeof t.mix[i]);
-    t.output_min[i] = s.t.output_min[i], t.output_max[i] = s.t.output_max[i];
+Commands as_commands(const py::handle& obj, int m, int ndim) {
+  Commands c;
+  c.single = py::isinstance<py::array_t<float>>(obj);
+  if (c.single) {
+    c.f32 = Floats::ensure(obj);
+  } else {
+    c.f64 = Doubles::ensure(obj);
+    require(bool(c.f64), "commands must be a numeric array");
   }
-  for (int j = 0; j < M; ++j) {
-    std::memcpy(t.effectiveness[j], s.t.effectiveness[j], sizeof t.effectiveness[j]);
-  }
-  const mixer::Mixer<N, M> mixer(t, s.config);
-  mixer::MixerState<N> state;
-  std::memcpy(state.previous, s.state.previous, sizeof state.previous);
-  std::memcpy(state.stopped, s.state.stopped, sizeof state.stopped);
-  state.initialised = s.state.initialised;
-  mixer::MixResult<N, M> o{};
-  for (py::ssize_t k = 0; k < r.count; ++k) {
-    float command[M] = {};
-    for (int j = 0; j < s.m; ++j) command[s.axis[j]] = r.commands[k * s.m + j];
-    mixer.mix(state, command, r.dt, o);
-    std::memcpy(r.outputs + k * N, o.outputs, sizeof o.outputs);
-    std::memcpy(r.thrust + k * N, o.thrust, sizeof o.thrust);
-    std::memcpy(r.motor_limit + k * N, o.motor_limit, sizeof o.motor_limit);
-    for (int j = 0; j < s.m; ++j) {
-      r.achieved[k * s.m + j] = o.achieved[s.axis[j]];
-      r.unallocated[k * s.m + j] = o.unallocated[s.axis[j]];
-      r.saturation[k * s.m + j] = o.saturation[s.axis[j]];
-    }
-    r.flags[k] = o.flags;
-  }
-  std::memcpy(s.state.previous, state.previous, sizeof state.previous);
-  s.state.initialised = state.initialised;
-}
-
-using RunRows = void (*)(Store&, const Rows&);
-template <std::size_t... I>
-constexpr std::array<RunRows, sizeof...(I)> dispatch_table(std::index_sequence<I...>) {
-  return {{&run_rows<static_cast<int>(I) + 1>...}};
-}
-constexpr auto kRunRows = dispatch_table(std::make_index_sequence<kRotors>{});
-
-// float32 commands of shape (M,) or (K, M). Other dtypes are converted; finite values beyond
-// the float range saturate, so 1e300 is a clamped demand and not an invalid entry.
-Floats as_commands(const py::handle& obj, int m, int ndim) {
-  Floats out = py::isinstance<py::array_t<float>>(obj) ? Floats::ensure(obj) : Floats(Shape{0});
-  if (!py::isinstance<py::array_t<float>>(obj)) {
-    const Doubles d = Doubles::ensure(obj);
-    require(bool(d), "commands must be a numeric array");
-    out = Floats(Shape(d.shape(), d.shape() + d.ndim()));
-    for (py::ssize_t k = 0; k < d.size(); ++k) {
-      const double v = d.data()[k];
-      const double saturated = std::fmax(-3.4e38, std::fmin(v, 3.4e38));
-      out.mutable_data()[k] = static_cast<float>(std::isfinite(v) ? saturated : v);
-    }
-  }
+  const py::array& a = c.array();
   const std::string expected = ndim == 1 ? "(M,)" : "(K, M)";
-  require(out.ndim() == ndim && out.shape(ndim - 1) == m,
+  require(a.ndim() == ndim && a.shape(ndim - 1) == m,
           "commands must have shape " + expected + " with M = " + std::to_string(m));
-  return out;
+  return c;
 }
+
+// The result arrays as views of one numpy allocation: one malloc per call, not seven, which
+// glibc then reuses (seven live blocks of a few MB are returned to the kernel on free and
+// page-faulted in again on the next call: that cost more than the mixing).
+class Block {
+ public:
+  explicit Block(std::size_t bytes) : bytes_(static_cast<py::ssize_t>(bytes)) {}
+  template <typename T>
+  py::array_t<T> take(const Shape& shape) {
+    py::ssize_t count = 1;
+    for (const py::ssize_t w : shape) count *= w;
+    T* data = reinterpret_cast<T*>(bytes_.mutable_data() + used_);
+    used_ += count * static_cast<py::ssize_t>(sizeof(T));
+    return py::array_t<T>(shape, data, bytes_);  // a view: the block is its base
+  }
+
+ private:
+  py::array_t<std::uint8_t> bytes_;
+  py::ssize_t used_ = 0;
+};
 
 }  // namespace
 
 py::object run(Store& s, const py::object& type, const py::handle& commands, double dt,
                int ndim) {
   require(std::isfinite(dt) && dt >= 0.0, "dt must be finite and >= 0 (s)");
-  const Floats c = as_commands(commands, s.m, ndim);
-  const py::ssize_t k = ndim == 1 ? 1 : c.shape(0);
+  const Commands c = as_commands(commands, s.m, ndim);
+  const py::ssize_t k = ndim == 1 ? 1 : c.array().shape(0);
   const auto shape = [&](int w) { return ndim == 1 ? Shape{w} : Shape{k, w}; };
-  py::array_t<float> out(shape(s.n)), thrust(shape(s.n));
-  py::array_t<float> achieved(shape(s.m)), unallocated(shape(s.m));
-  py::array_t<std::int8_t> saturation(shape(s.m)), motor_limit(shape(s.n));
-  py::array_t<std::uint32_t> flags(Shape{k});
-  const Rows rows{c.data(), k, static_cast<float>(dt), out.mutable_data(), thrust.mutable_data(),
+  const py::ssize_t kn = k * s.n, km = k * s.m;
+  Block b(static_cast<std::size_t>((2 * kn + 2 * km + k) * 4 + km + kn));
+  auto out = b.take<float>(shape(s.n)), thrust = b.take<float>(shape(s.n));
+  auto achieved = b.take<float>(shape(s.m)), unallocated = b.take<float>(shape(s.m));
+  auto flags = b.take<std::uint32_t>(Shape{k});  // 4-byte entries first: aligned
+  auto saturation = b.take<std::int8_t>(shape(s.m));
+  auto motor_limit = b.take<std::int8_t>(shape(s.n));
+  const Rows rows{c.single ? c.f32.data() : nullptr, c.single ? nullptr : c.f64.data(), k,
+                  static_cast<float>(dt), out.mutable_data(), thrust.mutable_data(),
                   achieved.mutable_data(), unallocated.mutable_data(), saturation.mutable_data(),
                   motor_limit.mutable_data(), flags.mutable_data()};
+  const RunRows loop = row_loop(s.width, s.n);
   Store local = s;
   {
     py::gil_scoped_release release;
-    kRunRows[static_cast<std::size_t>(local.n - 1)](local, rows);
+    loop(local, rows);
   }
   s.state = local.state;
   const py::object f = ndim == 1 ? py::object(py::int_(flags.at(0))) : py::object(flags);

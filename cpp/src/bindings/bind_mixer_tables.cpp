@@ -1,6 +1,7 @@
 // Builds a Mixer's store (mixer_store.hpp) from numpy tables: shapes, finiteness in float32,
 // the axis subset and the output limits are checked here (ValueError), then the m given
-// columns are scattered to the six padded ones (zero columns for the absent axes).
+// columns are scattered to the six padded ones (zero columns for the absent axes); which of
+// them the Mixer<N, 4> or Mixer<N, 6> that runs takes: width, padded, column (mixer_store.hpp).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -44,8 +45,16 @@ Store make_store(const std::vector<std::string>& axes, const Doubles& mix, const
     require(last < kMaxAxes, "axes must be a subset of roll, pitch, yaw, fx, fy, thrust, in order");
     s.axis[j] = last;
   }
+  // The Mixer's columns: the m axes, and for m < 4 the first absent ones, in Axis order.
+  s.width = s.m <= 4 ? 4 : kMaxAxes;
+  for (int a = 0, c = 0, j = 0, pad = s.width - s.m; a < kMaxAxes && c < s.width; ++a) {
+    const bool given = j < s.m && s.axis[j] == a;
+    if (given) s.column[j++] = c;
+    if (given || pad-- > 0) s.padded[c++] = a;
+  }
   s.n = mix.ndim() == 2 ? static_cast<int>(mix.shape(0)) : 0;
-  require(s.n >= 1 && s.n <= kRotors, "mix must have shape (N, M) with N in [1, 12]");
+  require(s.n >= 1 && s.n <= kRotors,
+          "mix must have shape (N, M) with N in [1, " + std::to_string(kRotors) + "]");
   const py::ssize_t n = s.n, m = s.m;
   mixer::MixerTables<kRotors, kMaxAxes> given{};  // the m given columns first
   copy_table(mix, {n, m}, "mix", &given.mix[0][0], kMaxAxes);

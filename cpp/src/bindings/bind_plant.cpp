@@ -48,6 +48,8 @@ void bind_plant(py::module_& m) {
           py::arg("parasitic_drag"), py::arg("rotor_position"), py::arg("rotor_axis"),
           py::arg("k_d"), py::arg("k_z"), py::arg("k_h"), py::arg("k_flap"),
           "the aerodynamic coefficients (mixer_sim/aerodynamics.hpp; all 0 = none)")
+      .def("set_speed_scale", &PyPlant::set_speed_scale, py::arg("scale"),
+           "the reachable share of omega_max (battery sag), held until changed")
       .def("set_wind", &PyPlant::set_wind, py::arg("wind_world"),
            "the wind velocity (m/s, earth frame), held until changed");
 }

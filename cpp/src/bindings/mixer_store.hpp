@@ -1,9 +1,9 @@
 // Internal to the bindings of mixer/mix.hpp (bind_mixer*.cpp): what one Python Mixer owns,
 // and the two steps the class registration (bind_mixer.cpp) calls: building the store from
-// numpy tables (bind_mixer_tables.cpp) and running cycles on it (bind_mixer_run.cpp). M in
-// [1, 6] is handled at run time: every table is padded to the six axes roll..thrust with zero
-// columns for the absent ones, which adds exact zeros and which PX4's desaturation skips
-// (|v| < FLT_EPSILON), so results equal those of Mixer<N, M> (tests/test_cpp_mixer_no_heap.py
+// numpy tables (bind_mixer_tables.cpp) and running cycles on it (bind_mixer_run.cpp). A table
+// of m <= 4 axes runs as Mixer<N, 4> (the 4-axis fast paths), one of 5 or 6 as Mixer<N, 6>;
+// absent axes are zero columns, which add exact zeros and which PX4's desaturation skips
+// (|v| < FLT_EPSILON), so results equal those of Mixer<N, m> (tests/test_cpp_mixer_no_heap.py
 // checks it). User input is validated in these files and raises ValueError.
 #pragma once
 
@@ -24,11 +24,14 @@ using Shape = std::vector<py::ssize_t>;
 using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
-constexpr int kRotors = 12;  // largest N bound; each N is one instantiation (~3 s to build)
+constexpr int kRotors = mixer::kMaxRotors;  // largest N bound (16, the header's)
 
 struct Store {  // what one Python Mixer owns; the row loop works on a private copy
   int n = 0, m = 0;
   int axis[mixer::kMaxAxes] = {};  // Axis value (= padded column) of each of the m table columns
+  int width = 0;                     // M of the Mixer<N, M> that runs: 4 if m <= 4, else 6
+  int padded[mixer::kMaxAxes] = {};  // Axis value of each of its width columns, in order
+  int column[mixer::kMaxAxes] = {};  // its column of each of the m table columns
   mixer::MixerTables<kRotors, mixer::kMaxAxes> t{};  // padded: rows 0..n-1, all six columns
   mixer::MixerConfig config;
   mixer::MixerState<kRotors> state;

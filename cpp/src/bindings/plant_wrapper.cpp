@@ -47,6 +47,7 @@ struct Plant final : AnyPlant {
   void set_allocation(const double* B_wrench_u) override {
     model.B_wrench_u = Eigen::Map<const Eigen::Matrix<double, 6, N>>(B_wrench_u);
   }
+  void set_speed_scale(double scale) override { model.speed_scale = scale; }
   void set_aerodynamics(const AeroParams& a) override {
     const bool on = a.parasitic_drag.any() || a.k_d.any() || a.k_z.any() || a.k_h.any() ||
                     a.k_flap.any();

@@ -40,6 +40,7 @@ struct AnyPlant {
   // Gamma_B (6 x N, column-major): a rotor that lost thrust has its column scaled.
   virtual void set_allocation(const double* B_wrench_u) = 0;
   virtual void set_aerodynamics(const AeroParams& a) = 0;  // checked sizes
+  virtual void set_speed_scale(double scale) = 0;          // checked: in [0, 1]
 };
 
 // Throws std::invalid_argument(message) unless condition.
@@ -77,6 +78,10 @@ struct PyPlant {
             "Plant.set_aerodynamics: finite; parasitic_drag 3, rotor_position and rotor_axis "
             "3 x N, k_d, k_z, k_h, k_flap N");
     plant->set_aerodynamics(a);
+  }
+  void set_speed_scale(double scale) {  // held until changed
+    require(scale >= 0.0 && scale <= 1.0, "Plant.set_speed_scale: a share in [0, 1]");
+    plant->set_speed_scale(scale);
   }
   void set_wind(const Eigen::Vector3d& wind_world) {  // held until changed
     require(wind_world.allFinite(), "Plant.set_wind: finite wind velocity (m/s)");

@@ -2,7 +2,8 @@
 
 `model` (Airframe, Body, Rotor) <- `rotor_geometry` (eqs. 21-27: a rotor's position and
 axis from the paper's parameters) <- the readers `native`, `px4_geometry`, `px4_params`
-(each with `fields` and `rotor_list`) <- `load` (`load_airframe`, every format).
+(each with `fields` and `rotor_list`) <- `body_file` (`--body`: a body file's tables, read
+by `native`'s code) <- `load` (`load_airframe`, every format, with or without a body file).
 """
 
 from __future__ import annotations

@@ -61,8 +61,9 @@ class TableReader:
         non_negative: bool = False,
     ) -> float:
         """A finite number (int or float, within the float range); bool is refused."""
+        raw = self.value(key, default)  # outside the try: its own error names the key
         try:
-            value = value_number(self.value(key, default))
+            value = value_number(raw)
         except ValueError as exc:
             raise self.error(key, str(exc)) from None
         if not math.isfinite(value):

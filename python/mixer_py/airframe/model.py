@@ -56,6 +56,10 @@ class Rotor:
     Aerodynamics (rotorpy's names, in the rotor's own frame; 0 = none; docs/simulation.md):
     k_d rotor drag (H-force) and k_z induced inflow in N/((rad/s)(m/s)), k_h translational
     lift in N/(m/s)^2, k_flap flapping moment in N*m/((rad/s)(m/s)).
+    radius: propeller radius in m (None: not given); efficiency: motor times ESC, in
+    (0, 1] (None: not given, the 0.8 planning figure applies). coaxial_lower: the rotor
+    sits in the wake of another on its axis line (airframe/coaxial.py), and its k_f and
+    k_tau already carry coaxial_thrust_factor and coaxial_power_factor.
     """
 
     name: str
@@ -73,6 +77,11 @@ class Rotor:
     k_z: float = 0.0
     k_h: float = 0.0
     k_flap: float = 0.0
+    radius: float | None = None
+    efficiency: float | None = None
+    coaxial_thrust_factor: float = 1.0
+    coaxial_power_factor: float = 1.0
+    coaxial_lower: bool = False
 
     @property
     def squared_speed_limits(self) -> tuple[float, float]:
@@ -80,12 +89,40 @@ class Rotor:
         return (self.omega_min * abs(self.omega_min), self.omega_max**2)
 
 
+@dataclass(frozen=True)
+class BatteryPack:
+    """A battery of `cells` equal cells in series (docs/airframe-format.md, [battery]).
+
+    capacity_mah in mAh; internal_resistance in ohm per cell; usable_fraction of the
+    capacity in (0, 1]; open_circuit_voltage: V per cell at evenly spaced states of charge
+    from empty (0) to full (1), non-decreasing (sim/battery.py interpolates it).
+    """
+
+    cells: int
+    capacity_mah: float
+    internal_resistance: float
+    usable_fraction: float
+    open_circuit_voltage: tuple[float, ...]
+
+    @property
+    def resistance(self) -> float:
+        """Pack resistance in ohm: the cells in series."""
+        return self.cells * self.internal_resistance
+
+    @property
+    def full_voltage(self) -> float:
+        """Open-circuit pack voltage when full, V (omega_max is taken a sag below it, at the
+        hover load: sim/battery.py)."""
+        return self.cells * self.open_circuit_voltage[-1]
+
+
 @dataclass(frozen=True, eq=False)
 class Airframe:
     """A multirotor: its rotors in file order and, when the file has one, its body.
 
     source_format is "native" or "px4-geometry"; a PX4 geometry file carries no body,
-    and its k_f, k_tau are PX4's dimensionless Ct, Cm at omega_max = 1.
+    and its k_f, k_tau are PX4's dimensionless Ct, Cm at omega_max = 1. battery: the
+    file's [battery] (None: none given).
     """
 
     name: str
@@ -95,6 +132,13 @@ class Airframe:
     source: str = ""
     source_file: str = ""
     source_format: str = "native"
+    battery: BatteryPack | None = None
+    body_file: str = ""  # the body file (--body) the body and propulsion came from, if any
+
+    @property
+    def source_label(self) -> str:
+        """The file(s) an error of the whole airframe names: the source, with the body file."""
+        return self.source_file + (f" with the body of {self.body_file}" if self.body_file else "")
 
     @property
     def rotor_count(self) -> int:

@@ -10,26 +10,34 @@ from typing import Any
 import numpy as np
 
 from ..common.errors import AirframeError
+from .battery import read_battery
+from .coaxial import apply_coaxial_factors
 from .fields import TableReader
 from .model import STANDARD_GRAVITY, Airframe, Body, Rotor
 from .rotor_geometry import axis_problem, rotor_axis, rotor_position
-from .rotor_list import read_rotor_list
+from .rotor_list import check_magnitudes, read_rotor_list
 
 DEFAULT_AIR_DENSITY = 1.225  # kg/m^3, ISA sea level
 
+# motor and ESC efficiency in (0, 1]; a missing one defaults so that the product is the
+# 0.8 planning figure of sim/energy.py (ESC about 0.95, motor 0.8 / 0.95 = 0.842)
+DEFAULT_ESC_EFFICIENCY = 0.95
+DEFAULT_MOTOR_EFFICIENCY = 0.8 / DEFAULT_ESC_EFFICIENCY
+FRACTION_KEYS = ("motor_efficiency", "esc_efficiency", "coaxial_thrust_factor")  # (0, 1]
+DRIVE_KEYS = (*FRACTION_KEYS, "coaxial_power_factor")  # the last: > 0 (coaxial.py)
 PAPER_FORM_KEYS = ("chi", "l", "gamma_x", "gamma_y", "z")
 CARTESIAN_FORM_KEYS = ("position", "axis")
 PROPULSION_NUMBERS = (
     "k_f", "k_tau", "C_T", "C_P", "air_density", "radius",
     "omega_min", "omega_max", "J_TP", "motor_time_constant",
-    "k_d", "k_z", "k_h", "k_flap",
+    "k_d", "k_z", "k_h", "k_flap", *DRIVE_KEYS,
 )  # fmt: skip
 AERODYNAMIC_KEYS = ("k_d", "k_z", "k_h", "k_flap")  # rotorpy's, >= 0, default 0 (off)
 DRAG_KEYS = ("c_Dx", "c_Dy", "c_Dz")  # [body]: parasitic drag, >= 0, default 0 (off)
 EXCLUSIVE = {"k_f": "C_T", "C_T": "k_f", "k_tau": "C_P", "C_P": "k_tau"}
 PROPULSION_KEYS = (*PROPULSION_NUMBERS, "reversible")
 ROTOR_KEYS = ("name", "spin", *PAPER_FORM_KEYS, *CARTESIAN_FORM_KEYS, *PROPULSION_KEYS)
-TOP_KEYS = ("name", "description", "source", "body", "propulsion", "rotors")
+TOP_KEYS = ("name", "description", "source", "body", "propulsion", "battery", "rotors")
 BODY_KEYS = ("mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", "gravity", *DRAG_KEYS)
 
 # A propulsion value and the reader (section) it came from, for error messages.
@@ -45,12 +53,19 @@ def airframe_from_native(doc: dict[str, Any], path: str | Path) -> Airframe:
     propulsion = TableReader(top.table("propulsion", {}), str(path), "propulsion")
     defaults = read_propulsion(propulsion)
     propulsion.finish(known=PROPULSION_KEYS)
+    battery = None
+    if top.has("battery"):
+        battery = read_battery(TableReader(top.table("battery"), str(path), "battery"))
     raw_rotors = top.value("rotors", None)
     top.finish(known=TOP_KEYS)
     check_degrees(raw_rotors, str(path))
     rotors = read_rotor_list(
         raw_rotors, str(path), lambda raw, index: read_rotor(raw, str(path), index, defaults)
     )
+    rotors = apply_coaxial_factors(rotors)
+    for index, rotor in enumerate(rotors, start=1):  # a power factor of 1e300 overflows
+        if rotor.coaxial_lower:
+            check_magnitudes(rotor, str(path), index)
     check_thrust_to_weight(rotors, body, str(path))
     return Airframe(
         name=name,
@@ -60,6 +75,7 @@ def airframe_from_native(doc: dict[str, Any], path: str | Path) -> Airframe:
         source=source,
         source_file=str(path),
         source_format="native",
+        battery=battery,
     )
 
 
@@ -127,12 +143,14 @@ def read_propulsion(
         if key in EXCLUSIVE and reader.has(EXCLUSIVE[key]):
             raise reader.error(key, f"give {key} or {EXCLUSIVE[key]}, not both")
         non_negative = key in ("J_TP", "motor_time_constant", *AERODYNAMIC_KEYS)
-        positive = key in ("k_f", "C_T", "air_density", "radius", "omega_max")
+        positive = key in ("k_f", "C_T", "air_density", "radius", "omega_max", *DRIVE_KEYS)
         free_sign = key == "omega_min"
         values[key] = (
             reader.number(key, positive=positive, non_negative=non_negative and not free_sign),
             reader,
         )
+        if key in FRACTION_KEYS and values[key][0] > 1.0:
+            raise reader.error(key, f"must be in (0, 1], got {values[key][0]:g}")
         values.pop(EXCLUSIVE.get(key, ""), None)
     for key in ("k_tau", "C_P"):
         if key in values and values[key][0] < 0.0:
@@ -180,7 +198,14 @@ def resolve_propulsion(values: dict[str, Sourced], rotor: TableReader) -> dict[s
         motor_time_constant=_propulsion_value(values, "motor_time_constant", 0.0),
         reversible=reversible,
         **{key: _propulsion_value(values, key, 0.0) for key in AERODYNAMIC_KEYS},
+        radius=_propulsion_value(values, "radius"),
+        coaxial_thrust_factor=_propulsion_value(values, "coaxial_thrust_factor", 1.0),
+        coaxial_power_factor=_propulsion_value(values, "coaxial_power_factor", 1.0),
     )
+    if "motor_efficiency" in values or "esc_efficiency" in values:
+        out["efficiency"] = _propulsion_value(
+            values, "motor_efficiency", DEFAULT_MOTOR_EFFICIENCY
+        ) * _propulsion_value(values, "esc_efficiency", DEFAULT_ESC_EFFICIENCY)
     return out
 
 

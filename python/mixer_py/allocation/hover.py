@@ -48,7 +48,8 @@ def hover_solution(airframe: Airframe) -> HoverSolution:
     """
     n = airframe.rotor_count
     if airframe.body is None:
-        return HoverSolution(False, "no body in the file (mass unknown)", [], [], [])
+        reason = "no body in the file (mass unknown; give --body FILE)"
+        return HoverSolution(False, reason, [], [], [])
     gamma = allocation_matrix(airframe)
     target = hover_wrench(airframe)
     lower, upper = squared_speed_bounds(airframe)

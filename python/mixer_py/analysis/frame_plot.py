@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..airframe import Airframe
-from ..common.plotting import pyplot
+from ..common.plotting import pyplot, save_figure
 from .plot import PANELS, draw_slices
 
 DISC_SHARE = 0.4
@@ -108,9 +108,4 @@ def plot_frame(airframe: Airframe, output: str | Path) -> None:
         draw_slices(airframe, [grid[1][0], grid[1][1]], PANELS)
     figure.suptitle(f"{airframe.name} ({airframe.source_file})")
     figure.tight_layout()
-    try:
-        figure.savefig(output)
-    except OSError as exc:
-        raise OSError(f"{output}: cannot write: {exc.strerror or exc}") from None
-    finally:
-        plt.close(figure)
+    save_figure(figure, output)

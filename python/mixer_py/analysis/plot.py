@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..airframe import Airframe
-from ..common.plotting import pyplot
+from ..common.plotting import pyplot, save_figure
 from .actuators import actuators
 from .slices import slice_polygon
 
@@ -60,9 +60,4 @@ def plot_analysis(airframe: Airframe, output: str | Path) -> None:
     draw_slices(airframe, list(panels), PANELS)
     figure.suptitle(f"{airframe.name}: attainable set slices (body FLU)")
     figure.tight_layout()
-    try:
-        figure.savefig(output)
-    except OSError as exc:
-        raise OSError(f"{output}: cannot write: {exc.strerror or exc}") from None
-    finally:
-        plt.close(figure)
+    save_figure(figure, output)

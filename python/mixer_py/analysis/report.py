@@ -3,9 +3,11 @@ readable text form."""
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 from ..airframe import Airframe
+from ..common.errors import AirframeError
 from .acai import acai
 from .actuators import actuators
 from .authority import hover_ranges, level_yaw_range, max_lift, yaw_versus_thrust
@@ -45,8 +47,22 @@ def _hover(airframe: Airframe) -> dict[str, Any] | None:
     }
 
 
+def check_weight(airframe: Airframe) -> None:
+    """A weight beyond 1/eps (2^52) times the rotors' full thrust leaves the thrust lost in
+    its rounding (W - T == W): the hover point's distance is then only the weight, its
+    square overflows in the LPs and the ACAI comes out -inf. One clean error instead."""
+    if airframe.body is None:
+        return
+    thrust = sum(r.k_f * max(abs(r.omega_min), r.omega_max) ** 2 for r in airframe.rotors)
+    if airframe.body.weight * sys.float_info.epsilon > thrust:
+        raise AirframeError(airframe.source_file, f"the weight {airframe.body.weight:.3g} N is "
+                            f"over 2^52 times the rotors' full thrust {thrust:.3g} N: nothing "
+                            "to analyse (cannot hover)", key="body.mass")  # fmt: skip
+
+
 def analysis_report(airframe: Airframe, pairs: bool = False) -> dict[str, Any]:
     """Everything `mixer-py analyze --json` prints (docs/cli.md)."""
+    check_weight(airframe)
     act = actuators(airframe)
     yaw = yaw_versus_thrust(act)
     report: dict[str, Any] = {

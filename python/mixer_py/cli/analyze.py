@@ -11,6 +11,7 @@ from ..airframe import load_airframe
 from ..allocation.report import rounded
 from ..analysis import analysis_report, analysis_text
 from ..analysis.plot import plot_analysis
+from .arguments import add_body_argument
 from .base import Subcommands, fail
 
 PLOT_SUFFIXES = (".png", ".svg")
@@ -40,11 +41,12 @@ def add_analyze_parser(commands: Subcommands) -> None:
         "--plot", metavar="FILE", default=None,
         help="write slices of the attainable set to FILE (.png or .svg)",
     )  # fmt: skip
+    add_body_argument(analyze)
     analyze.set_defaults(handler=run_analyze)
 
 
 def run_analyze(args: argparse.Namespace) -> int:
-    airframe = load_airframe(args.airframe)
+    airframe = load_airframe(args.airframe, args.body)
     if args.plot is not None:
         problem = plot_target_problem(args.plot)
         if problem:

@@ -78,3 +78,13 @@ def rotor_indices(names: Sequence[str], tokens: Sequence[str], where: str) -> li
     if len(set(indices)) != len(indices):
         raise ValueError(f"{where}: a rotor is named twice in {','.join(tokens)!r}")
     return indices
+
+
+def add_body_argument(parser: argparse.ArgumentParser) -> None:
+    """`--body FILE`: a body file ([body], [propulsion], [battery]; airframe/body_file.py)
+    giving a PX4 file its mass and propulsion, or replacing a native airframe's."""
+    parser.add_argument(
+        "--body", metavar="FILE",
+        help="body file (mass, inertia, propulsion; docs/airframe-format.md): needed for PX4 "
+        "geometry and parameter files, replaces a native airframe's body",
+    )  # fmt: skip

@@ -26,6 +26,11 @@ def add_generate_parser(commands: Subcommands) -> None:
         "--normalize", choices=NORMALIZATIONS, default="native",
         help="what one command unit means (default: native)",
     )  # fmt: skip
+    generate.add_argument(
+        "--failure-tables", action="store_true",
+        help="also one table per single rotor failure: the others' pseudo-inverse, healthy "
+        "scales (for clip and px4: mixer::FailoverMixer)",
+    )  # fmt: skip
     generate.set_defaults(handler=run_generate)
 
 
@@ -33,7 +38,8 @@ def run_generate(args: argparse.Namespace) -> int:
     """Write the file atomically; bad input or an unwritable FILE: message, status 2."""
     try:
         refuse_overwriting_inputs([args.output], [args.airframe])
-        generate_file(args.airframe, args.output, args.format, args.frame, args.normalize)
+        generate_file(args.airframe, args.output, args.format, args.frame, args.normalize,
+                      args.failure_tables)  # fmt: skip
     except (ValueError, OSError) as exc:
         return fail(exc)
     return 0

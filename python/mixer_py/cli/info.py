@@ -7,6 +7,7 @@ import json
 
 from ..airframe import load_airframe
 from ..allocation.report import info_report, info_text
+from .arguments import add_body_argument
 from .base import Subcommands
 
 
@@ -21,11 +22,12 @@ def add_info_parser(commands: Subcommands) -> None:
         "--json", action="store_true",
         help="print JSON (an object for one airframe, a list for several)",
     )  # fmt: skip
+    add_body_argument(info)
     info.set_defaults(handler=run_info)
 
 
 def run_info(args: argparse.Namespace) -> int:
-    reports = [info_report(load_airframe(path)) for path in args.airframes]
+    reports = [info_report(load_airframe(path, args.body)) for path in args.airframes]
     if args.json:
         print(json.dumps(reports[0] if len(reports) == 1 else reports, indent=2))
     else:

@@ -9,8 +9,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 from collections.abc import Callable
+from dataclasses import replace
 
 from ..airframe import load_airframe
 from ..common.files import refuse_overwriting_inputs
@@ -23,11 +23,13 @@ from ..sim.motor import MotorModel
 from ..sim.open_loop import Engine, SimInputError, read_speed_schedule, run_open_loop
 from ..sim.plots import plot_run
 from ..sim.report import sim_report, sim_text, write_trajectory_csv
-from ..sim.scenarios import FAILURE_KINDS, SCENARIOS, MotorFailure, scenario
+from ..sim.scenarios import FAILURE_KINDS, SCENARIOS, MotorFailure, Scenario, scenario
 from ..sim.vehicle import Attitude, VehicleModel
 from ..sim.wind import TURBULENCE_LEVELS, Turbulence, Wind
-from .arguments import fraction, non_negative, positive, rotor_indices, rotors
+from .arguments import add_body_argument, fraction, non_negative, positive, rotor_indices, rotors
 from .base import Subcommands, fail
+from .progress import Progress, terminal_progress
+from .sim_monte_carlo import add_monte_carlo_options, misuse, run_monte_carlo
 
 
 def rate(text: str) -> float:
@@ -93,17 +95,22 @@ def add_sim_parser(commands: Subcommands) -> None:
     sim.add_argument(
         "--efficiency",
         type=fraction,
-        default=DEFAULT_EFFICIENCY,
-        help=f"motor and ESC efficiency for the energy ({DEFAULT_EFFICIENCY})",
+        default=None,
+        help=f"motor and ESC efficiency for the energy (the airframe's, else {DEFAULT_EFFICIENCY})",
     )
     sim.add_argument("--output", metavar="TRAJ.csv", help="open loop: write the trajectory")
     _add_scenario_options(sim)
+    add_monte_carlo_options(sim)
     sim.add_argument("--json", action="store_true", help="print JSON (stable keys)")
+    add_body_argument(sim)
     sim.set_defaults(handler=run_sim)
 
 
 def _add_scenario_options(sim: argparse.ArgumentParser) -> None:
-    sim.add_argument("--algorithm", choices=ALGORITHMS, help="scenario: mixer (px4)")
+    sim.add_argument("--algorithm", choices=ALGORITHMS, help="scenario: mixer (prioritized)")
+    sim.add_argument("--failure-tables", action="store_true", default=None,
+                     help="scenario, clip/px4/px4-ca: a stopped rotor switches the mixer to "
+                     "its failure table (docs/mixer.md section 6)")  # fmt: skip
     sim.add_argument("--rate", type=rate, metavar="HZ", help="scenario: control rate (1000)")
     sim.add_argument("--plot", metavar="OUT.png", help="scenario: write a figure (PNG)")
     sim.add_argument(
@@ -162,7 +169,7 @@ def scenario_failures(args: argparse.Namespace) -> tuple[MotorFailure, ...] | No
         motors = [f.motor for f in base]
     else:
         chosen = scenario(args.scenario, args.airframe)
-        names = load_airframe(chosen.airframe).rotor_names
+        names = load_airframe(chosen.airframe, args.body).rotor_names
         motors = rotor_indices(names, args.failed, chosen.airframe)
     kind = args.failure or "stop"
     if args.remaining is not None and kind != "partial":
@@ -174,14 +181,18 @@ def scenario_failures(args: argparse.Namespace) -> tuple[MotorFailure, ...] | No
 
 
 def run_sim(args: argparse.Namespace) -> int:
+    if problem := misuse(args):  # the Monte-Carlo options
+        return fail(problem)
     if args.scenario is not None:
         given = [f"--{n}" for n in ("dt", "duration", "attitude", "engine", "output")
                  if getattr(args, n) is not None]  # fmt: skip
         if given:
             return fail(f"{', '.join(given)}: for --open-loop only, not with --scenario")
+        if args.monte_carlo is not None:
+            return run_monte_carlo(args, lambda: chosen_scenario(args))
         return run_scenario(args)
     scenario_only = ("algorithm", "rate", "plot", "failed", "fail_at", "failure", "remaining",
-                     "wind", "turbulence")  # fmt: skip
+                     "wind", "turbulence", "failure_tables")  # fmt: skip
     given = [f"--{n.replace('_', '-')}" for n in scenario_only if getattr(args, n) is not None]
     if given:
         return fail(f"{', '.join(given)}: for --scenario only, not with --open-loop")
@@ -189,8 +200,9 @@ def run_sim(args: argparse.Namespace) -> int:
 
 
 def run_open_loop_command(args: argparse.Namespace) -> int:
-    refuse_overwriting_inputs([args.output], [args.airframe, args.open_loop])  # main: exit 2
-    airframe = load_airframe(args.airframe)
+    inputs = [args.airframe, args.open_loop, args.body]
+    refuse_overwriting_inputs([args.output], inputs)  # main: exit 2
+    airframe = load_airframe(args.airframe, args.body)
     dt = 0.001 if args.dt is None else args.dt
     attitude: Attitude = "quaternion" if args.attitude is None else args.attitude
     engine: Engine = "python" if args.engine is None else args.engine
@@ -214,36 +226,39 @@ def run_open_loop_command(args: argparse.Namespace) -> int:
     return 0
 
 
+def chosen_scenario(args: argparse.Namespace) -> Scenario:
+    """The scenario the options ask for; ValueError for options that cannot be applied."""
+    failures = scenario_failures(args)
+    chosen = scenario(args.scenario, args.airframe, args.algorithm, args.rate, failures,
+                      scenario_wind(args))  # fmt: skip
+    if args.body is not None:
+        chosen = replace(chosen, body=args.body)
+    if args.failure_tables:
+        if chosen.algorithm == "prioritized":
+            raise ValueError("--failure-tables: for --algorithm clip, px4 or px4-ca "
+                             "(prioritized needs none)")  # fmt: skip
+        chosen = replace(chosen, failure_tables=True)
+    return chosen
+
+
 def run_scenario(args: argparse.Namespace) -> int:
     """`sim AIRFRAME --scenario NAME`: fly it, print the metrics, plot when asked."""
-    refuse_overwriting_inputs([args.plot], [args.airframe])  # main: exit 2
-    progress = _progress_bar(args.scenario) if sys.stderr.isatty() else None
-    try:
-        failures = scenario_failures(args)
-        chosen = scenario(args.scenario, args.airframe, args.algorithm, args.rate, failures,
-                          scenario_wind(args))  # fmt: skip
-        result = run_closed_loop(chosen, progress)
-        if args.plot:
-            plot_run(result, args.plot)
-    except ValueError as exc:
-        return fail(str(exc))
-    except OSError as exc:
-        return fail(f"{args.plot}: cannot write: {exc.strerror or exc}")
-    finally:
-        if progress is not None:
-            print("\r\033[K", end="", file=sys.stderr, flush=True)
+    refuse_overwriting_inputs([args.plot], [args.airframe, args.body])  # main: exit 2
+    with terminal_progress(f"sim {args.scenario}", " s") as bar:
+        try:
+            chosen = chosen_scenario(args)
+            result = run_closed_loop(chosen, None if bar is None else _seconds(bar, chosen))
+            if args.plot:
+                plot_run(result, args.plot)
+        except ValueError as exc:
+            return fail(str(exc))
+        except OSError as exc:
+            return fail(f"{args.plot}: cannot write: {exc.strerror or exc}")
     metrics = scenario_report(result, args.efficiency)
     print(json.dumps(metrics, indent=2) if args.json else scenario_text(metrics))
     return 0
 
 
-def _progress_bar(name: str, width: int = 30) -> Callable[[float], None]:
-    """A one-line progress bar on stderr (\r, no dependency); only used on a terminal."""
-
-    def show(fraction: float) -> None:
-        done = int(width * fraction)
-        bar = "#" * done + "." * (width - done)
-        print(f"\rmixer-py sim {name} [{bar}] {100 * fraction:3.0f} %", end="",
-              file=sys.stderr, flush=True)  # fmt: skip
-
-    return show
+def _seconds(bar: Progress, chosen: Scenario) -> Callable[[float], None]:
+    """The loop's progress (a fraction) as simulated seconds on the bar."""
+    return lambda fraction: bar(round(fraction * chosen.duration, 3), chosen.duration)

@@ -7,17 +7,19 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..airframe.load import read_body_file
 from ..common.files import refuse_overwriting_inputs
-from ..common.plotting import pyplot
+from ..common.plotting import pyplot, save_figure
 from .analyze import plot_target_problem
+from .arguments import add_body_argument
 from .base import Subcommands, fail
+from .progress import terminal_progress
 from .sweep_steps import METRICS, NEEDS_BODY, airframe_at, evaluate, read_document
 
 
@@ -65,6 +67,7 @@ def add_sweep_parser(commands: Subcommands) -> None:
     sweep.add_argument("--plot", metavar="FILE", default=None,
                        help="write the metric against the value (.png or .svg)")  # fmt: skip
     sweep.add_argument("--json", action="store_true", help="print JSON (stable keys)")
+    add_body_argument(sweep)
     sweep.set_defaults(handler=run_sweep)
 
 
@@ -74,17 +77,14 @@ def run_sweep(args: argparse.Namespace) -> int:
         problem = plot_target_problem(args.plot)
         if problem:
             return fail(f"{args.plot}: {problem}")
-        refuse_overwriting_inputs([args.plot], [args.airframe])
+        refuse_overwriting_inputs([args.plot], [args.airframe, args.body])
     values = [float(v) for v in np.linspace(args.start, args.stop, args.steps)]
-    airframes = [airframe_at(doc, args.param, v, args.airframe) for v in values]
+    body = None if args.body is None else (read_body_file(args.body), args.body)
+    airframes = [airframe_at(doc, args.param, v, args.airframe, body) for v in values]
     if args.metric in NEEDS_BODY and airframes[0].body is None:
         return fail(f"{args.airframe}: --metric {args.metric} needs a body (mass, inertia)")
-    progress = _progress_bar(args.param) if sys.stderr.isatty() else None
-    try:
+    with terminal_progress(f"sweep {args.param}") as progress:
         results = evaluate(airframes, args.metric, args.jobs, progress)
-    finally:
-        if progress is not None:
-            print("\r\033[K", end="", file=sys.stderr, flush=True)
     report = {"airframe": args.airframe, "param": args.param, "metric": args.metric,
               "unit": METRICS[args.metric], "values": values, "results": results}  # fmt: skip
     if args.plot is not None:
@@ -115,21 +115,4 @@ def plot_sweep(report: dict[str, Any], name: str, output: str | Path) -> None:
     axes.set_title(f"{name}: {report['metric']} against {report['param']}", fontsize=10)
     axes.grid(True, alpha=0.3)
     figure.tight_layout()
-    try:
-        figure.savefig(output)
-    except OSError as exc:
-        raise OSError(f"{output}: cannot write: {exc.strerror or exc}") from None
-    finally:
-        plt.close(figure)
-
-
-def _progress_bar(key: str, width: int = 30) -> Callable[[int, int], None]:
-    """A one-line progress bar on stderr (\r, no dependency); only used on a terminal."""
-
-    def show(done: int, total: int) -> None:
-        filled = width * done // total
-        bar = "#" * filled + "." * (width - filled)
-        print(f"\rmixer-py sweep {key} [{bar}] {done}/{total}", end="", file=sys.stderr,
-              flush=True)  # fmt: skip
-
-    return show
+    save_figure(figure, output)

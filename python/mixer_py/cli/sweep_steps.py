@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..airframe import Airframe
+from ..airframe.body_file import BODY_FILE_KEYS, native_with_body, px4_with_body
 from ..airframe.load import parse_toml, read_text
 from ..airframe.native import airframe_from_native
 from ..airframe.px4_geometry import airframe_from_px4_geometry, is_px4_geometry
@@ -94,12 +95,25 @@ def set_key(doc: dict[str, Any], key: str, value: float, path: str | Path) -> di
     return changed
 
 
-def airframe_at(doc: dict[str, Any], key: str, value: float, path: str | Path) -> Airframe:
-    """The airframe of the file with key set to value, through the file's own reader."""
+def airframe_at(
+    doc: dict[str, Any], key: str, value: float, path: str | Path,
+    body: tuple[dict[str, Any], str] | None = None,
+) -> Airframe:  # fmt: skip
+    """The airframe of the file with key set to value, through the file's own reader;
+    body: a body file's document and path (--body); the key must not be in its tables,
+    nor be a PX4 Ct or Cm (the body file's propulsion replaces them)."""
+    parts = key.split(".")
+    if body is not None and (parts[0] in BODY_FILE_KEYS or parts[-1] in ("Ct", "Cm")):
+        raise AirframeError(path, f"with --body {body[1]} the body file's [body], [propulsion] "
+                            "and [battery] replace the airframe's (and PX4's Ct, Cm): sweep "
+                            "a rotor's geometry, or a native airframe without --body",
+                            key=key)  # fmt: skip
     changed = set_key(doc, key, value, path)
     if is_px4_geometry(changed):
-        return airframe_from_px4_geometry(changed, path)
-    return airframe_from_native(changed, path)
+        airframe = airframe_from_px4_geometry(changed, path)
+        return airframe if body is None else px4_with_body(airframe, body[0], body[1])
+    return airframe_from_native(changed, path) if body is None else (
+        native_with_body(path, changed, body[0], body[1]))  # fmt: skip
 
 
 def metric(airframe: Airframe, name: str) -> float | None:

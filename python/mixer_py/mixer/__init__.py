@@ -7,7 +7,7 @@ numpy oracle (docs/mixer.md).
 
 from __future__ import annotations
 
-from .cpp_mixer import ALGORITHMS, MixerSettings, cpp_mixer, mix_commands
+from .cpp_mixer import ALGORITHMS, MixerSettings, cpp_mixer, failover_mixer, mix_commands
 from .mix_csv import mix_csv
 from .reference import ReferenceResult, reference_mix
 
@@ -16,6 +16,7 @@ __all__ = [
     "MixerSettings",
     "ReferenceResult",
     "cpp_mixer",
+    "failover_mixer",
     "mix_commands",
     "mix_csv",
     "reference_mix",

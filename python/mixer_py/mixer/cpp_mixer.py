@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -56,14 +57,38 @@ def cpp_mixer(tables: MixerTables, settings: MixerSettings | None = None) -> _co
     return mixer
 
 
+def failover_mixer(
+    tables: MixerTables, failure: Sequence[MixerTables], settings: MixerSettings | None = None
+) -> _core.FailoverMixer:
+    """A C++ FailoverMixer (mixer/failover.hpp): the healthy tables and failure[i], rotor i
+    failed (tables.failure_tables), configured alike; each cycle mixes with the table the
+    stopped mask selects (docs/mixer.md section 6)."""
+    return _core.FailoverMixer(cpp_mixer(tables, settings),
+                               [cpp_mixer(f, settings) for f in failure])  # fmt: skip
+
+
 def mix_commands(
     tables: MixerTables, commands: ArrayLike, settings: MixerSettings | None = None,
-    dt: float = 0.0, stopped: Sequence[int] = (),
+    dt: float = 0.0, stopped: Sequence[int] = (), failure: Sequence[MixerTables] = (),
 ) -> _core.MixBatch:  # fmt: skip
     """K commands (K x M, table axis order) through a fresh C++ mixer; stopped: 0-based
-    indices of rotors that output 0 (docs/mixer.md section 4)."""
+    indices of rotors that output 0 (docs/mixer.md section 4); failure: the failure tables
+    (one per rotor) for a FailoverMixer, or () for a plain Mixer."""
     batch = np.atleast_2d(np.asarray(commands, dtype=np.float32))
+    mask = [i in stopped for i in range(len(tables.rotor_names))]
+    if failure:
+        failover = failover_mixer(tables, failure, settings)
+        failover.set_stopped(mask)
+        rows = [failover.mix_one(row, dt) for row in batch.astype(np.float64)]
+
+        def stacked(name: str) -> Any:
+            return np.array([getattr(r, name) for r in rows]).reshape(len(rows), -1)
+
+        return _core.MixBatch(stacked("outputs"), stacked("thrust"), stacked("achieved"),
+                              stacked("unallocated"), stacked("saturation"),
+                              stacked("motor_limit"),
+                              np.array([r.flags for r in rows], dtype=np.uint32))  # fmt: skip
     mixer = cpp_mixer(tables, settings)
     if stopped:
-        mixer.set_stopped([i in stopped for i in range(len(tables.rotor_names))])
+        mixer.set_stopped(mask)
     return mixer.mix_batch(batch, dt)

@@ -2,9 +2,11 @@
 
 Modules: `vehicle` (rigid body), `aerodynamics` (drag, inflow, lift, flapping), `wind`
 (steady and Dryden), `motor` (command -> speed, lag), `integrate` (RK4), `plant` (the same
-step in C++), `energy`, `open_loop` (speed tables), `rotation`; the
+step in C++), `energy`, `battery` (sag, discharge), `open_loop` (speed tables), `rotation`; the
 closed loop: `controller` (data), `control_law` (its cycle), `scenarios`, `loop`, `metrics`,
-`plots`, `report`. The commands `sim` and `energy` are in mixer_py.cli.
+`flight_battery`, `plots`, `report`; Monte-Carlo runs: `variation` (what the controller does
+not know: plant factors, sensor noise), `monte_carlo`, `monte_carlo_summary`. The commands
+`sim` and `energy` are in mixer_py.cli.
 Docs: docs/simulation.md; conventions: docs/conventions.md.
 """
 
@@ -15,10 +17,12 @@ from .energy import DEFAULT_EFFICIENCY, Battery, HoverPower, hover_power, run_en
 from .integrate import initial_state, rk4_step, step_commands
 from .loop import ClosedLoopResult, ExitStatus, run_closed_loop
 from .metrics import metrics, report
+from .monte_carlo import BOUNDS, run_batch
 from .motor import MotorModel, command_from_thrust, thrust_from_command
 from .open_loop import SimInputError, SpeedSchedule, Trajectory, read_speed_schedule, run_open_loop
 from .plant import CppPlant
 from .scenarios import SCENARIOS, Scenario, scenario
+from .variation import PlantVariation, SensorNoise
 from .vehicle import (
     DEFAULT_ATTITUDE,
     Attitude,
@@ -32,6 +36,7 @@ from .vehicle import (
 from .wind import TURBULENCE_LEVELS, Turbulence, Wind, wind_series
 
 __all__ = [
+    "BOUNDS",
     "DEFAULT_ATTITUDE",
     "DEFAULT_EFFICIENCY",
     "SCENARIOS",
@@ -45,7 +50,9 @@ __all__ = [
     "ExitStatus",
     "HoverPower",
     "MotorModel",
+    "PlantVariation",
     "Scenario",
+    "SensorNoise",
     "SimInputError",
     "SpeedSchedule",
     "StateDerivative",
@@ -64,6 +71,7 @@ __all__ = [
     "report",
     "rigid_body_derivative",
     "rk4_step",
+    "run_batch",
     "run_closed_loop",
     "run_energy",
     "run_open_loop",

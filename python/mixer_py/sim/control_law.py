@@ -6,6 +6,9 @@ rate PI -> torque = I alpha + omega x I omega; the physical wrench is divided by
 scales. Integrators do not move the way the mixer reports their axis saturated. The data
 types are in controller.py; frames and quaternions (q_world_body, [w, x, y, z]):
 docs/conventions.md. Plain floats because numpy's per-call cost on 3-vectors dominates.
+The closed loop runs this law's C++ twin (mixer_sim/control_law.hpp), which repeats every
+operation in this order and so agrees bit for bit; hence sqrt(x*x + y*y) and not
+math.hypot, whose rounding differs between CPython and the C library.
 """
 
 from __future__ import annotations
@@ -80,7 +83,7 @@ def _force(
     ex = ey = 0.0
     if t.q_fixed is None:
         vx, vy = g.position * (t.px - x[0]) + t.vx, g.position * (t.py - x[1]) + t.vy
-        speed = math.hypot(vx, vy)
+        speed = math.sqrt(vx * vx + vy * vy)  # not hypot: see the module docstring
         if speed > g.max_speed:
             vx, vy = vx * g.max_speed / speed, vy * g.max_speed / speed
         ex, ey = vx - x[3], vy - x[4]
@@ -90,7 +93,7 @@ def _force(
     low = fz < g.min_thrust * mass * c.gravity
     fz = max(fz, g.min_thrust * mass * c.gravity)
     limit = min(c.lateral_force, fz * math.tan(g.max_tilt))
-    horizontal = math.hypot(fx, fy)
+    horizontal = math.sqrt(fx * fx + fy * fy)
     clamped = horizontal > limit
     if clamped:
         fx, fy = fx * limit / horizontal, fy * limit / horizontal
@@ -113,7 +116,7 @@ def _lateral_saturated(
     actuated: fx, fy; flat: +x (heading frame) needs +pitch, +y needs -roll."""
     qw, qx, qy, qz = x[6], x[7], x[8], x[9]
     hx, hy = 1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy + qw * qz)  # body x in the world
-    norm = math.hypot(hx, hy) or 1.0
+    norm = math.sqrt(hx * hx + hy * hy) or 1.0
     along, across = (hx * dx + hy * dy) / norm, (hx * dy - hy * dx) / norm
     s = c.sat_index
     if c.fully_actuated:

@@ -1,8 +1,10 @@
 """The closed loop: controller -> C++ mixer -> C++ plant at a fixed control rate.
 
-Each cycle reads the true state (ideal sensors), runs `controller.control_step`, mixes the
-command with the C++ mixer (`mix_one`, docs/mixer.md) and steps the C++ plant (sim/plant.py)
-over the control period, in substeps of at most PLANT_DT. The run is bounded: a cycle
+Each cycle reads the true state (ideal sensors, or with the seeded noise of a
+PlantVariation, variation.py), runs the controller's law in C++ (`_core.ControlLaw`,
+mixer_sim/control_law.hpp, whose oracle is control_law.control_step), mixes the command with
+the C++ mixer (`mix_one`, docs/mixer.md) and steps the C++ plant (sim/plant.py) over the
+control period, in substeps of at most PLANT_DT. The run is bounded: a cycle
 count fixed before it starts, and it stops early when the vehicle hits the ground or leaves
 the flight envelope. The wind (scenario.wind: steady, plus Dryden turbulence drawn per
 cycle before the run, wind.py) is held over each cycle. Everything is recorded into
@@ -13,7 +15,7 @@ docs/simulation.md (closed loop); frames and quaternions: docs/conventions.md.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import Any
@@ -24,24 +26,20 @@ from numpy.typing import NDArray
 from .. import _core
 from ..airframe import Airframe, Vector
 from ..allocation import hover_solution
-from ..mixer import MixerSettings, cpp_mixer
-from ..tables import MixerTables, check_cpp_usable, mixer_tables
-from .control_law import control_step
-from .controller import (
-    Controller,
-    ControllerGains,
-    ControllerMemory,
-    Setpoint,
-    Target,
-    windup_flags,
-)
+from ..mixer import MixerSettings, cpp_mixer, failover_mixer
+from ..tables import MixerTables, check_cpp_usable, failure_tables, mixer_tables
+from .controller import Controller, ControllerGains, Setpoint, Target
+from .flight_battery import BATTERY_EVERY, FlightBattery
+from .flyable import LoopScales, check_flyable
 from .integrate import initial_state
 from .motor import MotorModel
 from .plant import CppPlant
 from .rotation import euler_from_quaternion
 from .scenarios import MotorFailure, Scenario
+from .variation import PlantVariation
 from .vehicle import VehicleModel, VehicleState
 from .wind import wind_series
+from .yaw_release import released_yaw
 
 PLANT_DT = 1e-3  # s, the largest plant step
 RATE_RANGE = (250.0, 1000.0)  # Hz
@@ -88,6 +86,7 @@ class ClosedLoopResult:
     achieved: NDArray[np.float32]
     unallocated: NDArray[np.float32]
     saturation: NDArray[np.int8]
+    battery: Vector | None = None  # K x 3: charge, voltage (V), omega_max share; None: no pack
 
     @property
     def euler(self) -> Vector:
@@ -111,24 +110,30 @@ class _Flight:
     airframe: Airframe
     tables: MixerTables
     controller: Controller
-    memory: ControllerMemory
-    mixer: _core.Mixer
+    law: _core.ControlLaw
+    mixer: _core.Mixer | _core.FailoverMixer
     plant: CppPlant
     cycles: int
     held: dict[int, float] = field(default_factory=dict)  # rotor -> its frozen command
     stopped: set[int] = field(default_factory=set)  # the rotors the mixer is told of
     allocation: Vector | None = None  # the plant's Gamma_B once a rotor has lost thrust
+    released_yaw: float | None = None  # the yaw command once the heading is given up
     winds: Vector | None = None  # cycles x 3, m/s, earth frame: a turbulent wind per cycle
+    noise: Vector | None = None  # cycles x 13: sensor noise on the state the controller sees
+    pack: FlightBattery | None = None  # the airframe's battery, if it has one
 
 
 def run_closed_loop(
-    scenario: Scenario, progress: Callable[[float], None] | None = None
+    scenario: Scenario,
+    progress: Callable[[float], None] | None = None,
+    variation: PlantVariation | None = None,
 ) -> ClosedLoopResult:
-    """Fly a scenario; `progress` is told the fraction done every PROGRESS_EVERY cycles.
+    """Fly a scenario; `progress` is told the fraction done every PROGRESS_EVERY cycles;
+    `variation`: the plant and sensors differ from what the controller knows.
 
     Raises ValueError for a scenario that cannot be flown (rate, airframe, no hover).
     """
-    flight = _prepare(scenario)
+    flight = _prepare(scenario, variation)
     events = _events(scenario, flight.cycles)
     rows, m = flight.cycles, len(flight.tables.axes)
     n = flight.airframe.rotor_count
@@ -140,7 +145,7 @@ def run_closed_loop(
     return _result(flight, events, status, state[:samples], [r[:samples] for r in record])
 
 
-def _prepare(scenario: Scenario) -> _Flight:
+def _prepare(scenario: Scenario, variation: PlantVariation | None = None) -> _Flight:
     cycles = round(scenario.duration * scenario.rate)
     if not (RATE_RANGE[0] <= scenario.rate <= RATE_RANGE[1] and 0 < cycles <= MAX_CYCLES):
         raise ValueError(
@@ -154,18 +159,45 @@ def _prepare(scenario: Scenario) -> _Flight:
         failure.check(airframe.rotor_count, airframe.source_file)
     tables = mixer_tables(airframe)
     check_cpp_usable(tables, airframe.source_file)
+    check_flyable(airframe, LoopScales(PLANT_DT, ENVELOPE_SPEED, ENVELOPE_RATE,
+                                       MAX_CYCLES / RATE_RANGE[1]))  # fmt: skip
     gains = replace(ControllerGains.from_airframe(airframe), max_climb=scenario.climb_speed)
     controller = Controller.from_airframe(airframe, tables, gains)
-    mixer = cpp_mixer(tables, MixerSettings(algorithm=scenario.algorithm))
-    plant = CppPlant(VehicleModel.from_airframe(airframe), MotorModel.from_airframe(airframe))
+    settings = MixerSettings(algorithm=scenario.algorithm)
+    mixer = (failover_mixer(tables, failure_tables(airframe, tables), settings)
+             if scenario.failure_tables else cpp_mixer(tables, settings))  # fmt: skip
+    model = VehicleModel.from_airframe(airframe)
+    plant = CppPlant(model if variation is None else variation.apply(model),
+                     MotorModel.from_airframe(airframe))  # fmt: skip
     plant.set_state(_start(airframe, plant.model, scenario))
     winds = None if scenario.wind.calm else wind_series(scenario.wind, 1.0 / scenario.rate,
                                                          cycles)  # fmt: skip
     if winds is not None:
         plant.core.set_wind(winds[0])
         winds = None if scenario.wind.turbulence is None else winds  # steady: set once
-    return _Flight(scenario, airframe, tables, controller, ControllerMemory(), mixer, plant,
-                   cycles, winds=winds)  # fmt: skip
+    noise = None if variation is None or variation.noise is None else (
+        variation.noise.series(cycles))  # fmt: skip
+    pack = None if airframe.battery is None else FlightBattery(airframe, cycles,
+                                                               1.0 / scenario.rate)  # fmt: skip
+    return _Flight(scenario, airframe, tables, controller, control_law(controller), mixer,
+                   plant, cycles, winds=winds, noise=noise, pack=pack)  # fmt: skip
+
+
+def control_law(c: Controller) -> _core.ControlLaw:
+    """The C++ twin of control_law.control_step for this controller's data."""
+    g = c.gains
+    gains = [g.rate, g.rate_integral, g.attitude, g.yaw_attitude, g.velocity,
+             g.velocity_integral, g.position, g.max_tilt, g.max_rate, g.max_yaw_rate,
+             g.max_speed, g.max_climb, g.max_descent, g.min_thrust]  # fmt: skip
+    return _core.ControlLaw(c.mass, c.gravity, list(c.inertia), gains,
+                            [k for k, _ in c.source], [s for _, s in c.source],
+                            list(c.sat_index), c.fully_actuated, c.lateral_force,
+                            c.yaw_acceleration)  # fmt: skip
+
+
+def set_target(law: _core.ControlLaw, target: Target) -> None:
+    """Give the C++ law a Target (sim/controller.py)."""
+    law.set_target(list(target[:8]), None if target.q_fixed is None else list(target.q_fixed))
 
 
 def _start(airframe: Airframe, model: VehicleModel, scenario: Scenario) -> VehicleState:
@@ -214,6 +246,7 @@ def _apply(flight: _Flight, event: _Event, command: Vector) -> Target | None:
     if failure is not None and failure.kind == "stop":
         flight.stopped.add(failure.motor)
         flight.mixer.set_stopped([k in flight.stopped for k in range(flight.airframe.rotor_count)])
+        flight.released_yaw = released_yaw(flight.airframe, flight.stopped)
     return None if event.setpoint is None else Target.of(event.setpoint)
 
 
@@ -226,18 +259,22 @@ def _fly(
     progress: Callable[[float], None] | None,
 ) -> tuple[ExitStatus, int]:  # fmt: skip
     """The hot loop; returns how it ended and the number of samples recorded."""
-    core, mixer, c, memory = flight.plant.core, flight.mixer, flight.controller, flight.memory
+    core, mixer, law = flight.plant.core, flight.mixer, flight.law
     outputs, achieved, unallocated, saturation, desired = record
     dt = 1.0 / flight.scenario.rate
     steps = max(1, math.ceil(dt / PLANT_DT - 1e-9))
-    flags: Sequence[int] = (0,) * len(flight.tables.axes)
-    target, pending, held = Target.of(Setpoint()), list(reversed(events)), flight.held
+    pending, held = list(reversed(events)), flight.held
+    set_target(law, Target.of(Setpoint()))
     speed2, rate2 = ENVELOPE_SPEED**2, ENVELOPE_RATE**2
     y = np.zeros(flight.airframe.rotor_count)  # the motor commands sent to the plant
-    winds = flight.winds
+    command = np.zeros(len(flight.tables.axes))  # the controller's, table axis order
+    winds, noise, pack = flight.winds, flight.noise, flight.pack
+    seen = np.zeros(state.shape[1])  # the state with sensor noise
     for k in range(flight.cycles):
         while pending and pending[-1].cycle <= k:
-            target = _apply(flight, pending.pop(), y) or target
+            target = _apply(flight, pending.pop(), y)
+            if target is not None:
+                set_target(law, target)
         row = state[k]
         core.read_state(row)
         x = row.tolist()
@@ -245,15 +282,23 @@ def _fly(
                 and x[3] * x[3] + x[4] * x[4] + x[5] * x[5] < speed2
                 and x[10] * x[10] + x[11] * x[11] + x[12] * x[12] < rate2):  # fmt: skip
             return _ending(x), k + 1
-        out = mixer.mix_one(control_step(c, memory, x, target, flags, dt), dt)
+        if noise is not None:
+            seen[:13] = row[:13] + noise[k]
+            seen[6:10] /= math.sqrt(float(seen[6:10] @ seen[6:10]))
+        law.step(row if noise is None else seen, dt, command, desired[k])
+        if flight.released_yaw is not None:  # the heading is given up (yaw_release.py)
+            command[flight.tables.axes.index("yaw")] = flight.released_yaw
+        out = mixer.mix_one(command, dt)
         y[:] = outputs[k] = out.outputs
         achieved[k], unallocated[k] = out.achieved, out.unallocated
-        saturation[k], desired[k] = out.saturation, memory.desired
-        flags = windup_flags(out.saturation.tolist(), out.motor_limit.tolist())
+        saturation[k] = out.saturation
+        law.set_saturation(out.saturation, out.motor_limit)
         for motor, value in held.items():
             y[motor] = value  # the physical failure, whatever the mixer was told
         if winds is not None:
             core.set_wind(winds[k])
+        if pack is not None and k % BATTERY_EVERY == 0:
+            core.set_speed_scale(pack.update(k, row))  # the sag, from the speeds at k
         core.step_commands(y, dt / steps, steps)
         if progress is not None and k % PROGRESS_EVERY == 0:
             progress(k / flight.cycles)
@@ -281,4 +326,5 @@ def _result(
         np.arange(samples) / flight.scenario.rate, state[:, 0:3], state[:, 3:6],
         state[:, 6:10], state[:, 10:13], state[:, 13:], record[4], setpoint, attitude_mode,
         record[0], record[1], record[2], record[3],
+        battery=None if flight.pack is None else flight.pack.series(samples),
     )  # fmt: skip

@@ -6,7 +6,9 @@ corrected (PX4's reduced attitude). Position error: against the position setpoin
 altitude only while an attitude is flown. "Held": inside the band (HOLD_BAND_DEG for tilt
 and yaw, HOLD_BAND_ALTITUDE for the altitude) over the window from the scenario's
 hold_from to the end of a completed run. "Departed": the run did not complete, or the body
-tilted beyond DEPARTURE_TILT_DEG. JSON keys are stable (METRIC_KEYS).
+tilted beyond DEPARTURE_TILT_DEG. Battery (airframes with a [battery]; None without): the
+state of charge and terminal voltage at the end, the lowest voltage, and the reachable
+omega_max at the end (sim/flight_battery.py). JSON keys are stable (METRIC_KEYS).
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..airframe import Vector
-from .energy import DEFAULT_EFFICIENCY, run_energy
+from .energy import rotor_efficiency, run_energy
 from .loop import ClosedLoopResult, ExitStatus
 
 HOLD_BAND_DEG = 5.0  # tilt and yaw error band of "held"
@@ -42,7 +44,8 @@ class StepResponse:
 
 @dataclass(frozen=True)
 class Metrics:
-    """Angles in deg, lengths in m, times in s, energy in J, power in W."""
+    """Angles in deg, lengths in m, times in s, energy in J, power in W, voltage in V,
+    omega_max in rad/s (the largest rotor's)."""
 
     roll_pitch_error_rms_deg: float
     roll_pitch_error_peak_deg: float
@@ -61,9 +64,14 @@ class Metrics:
     attitude_held: bool
     altitude_held: bool
     departed: bool
+    battery_charge_final: float | None = None
+    battery_voltage_final: float | None = None
+    battery_voltage_min: float | None = None
+    omega_max_final: float | None = None
 
 
 METRIC_KEYS = tuple(Metrics.__dataclass_fields__)
+BATTERY_KEYS = METRIC_KEYS[-4:]  # None without a [battery]: left out of the text
 
 
 def _qmul(a: Vector, b: Vector) -> Vector:
@@ -111,7 +119,7 @@ def _altitude_floor(result: ClosedLoopResult) -> Vector:
     return floor
 
 
-def metrics(result: ClosedLoopResult, efficiency: float = DEFAULT_EFFICIENCY) -> Metrics:
+def metrics(result: ClosedLoopResult, efficiency: float | None = None) -> Metrics:
     """The metrics of a run (definitions: module docstring and docs/simulation.md)."""
     times, dt = result.times, 1.0 / result.scenario.rate
     tilt, yaw = attitude_errors(result.quaternion, result.desired_attitude)
@@ -122,7 +130,8 @@ def metrics(result: ClosedLoopResult, efficiency: float = DEFAULT_EFFICIENCY) ->
     completed = result.status is ExitStatus.COMPLETED and bool(held.any())
     band = math.radians(HOLD_BAND_DEG)
     k_tau = np.array([r.k_tau for r in result.airframe.rotors])
-    energy = run_energy(times, result.rotor_speed, k_tau, efficiency) if len(times) > 1 else 0.0
+    each = rotor_efficiency(result.airframe, efficiency)  # None: the airframe's, else 0.8
+    energy = run_energy(times, result.rotor_speed, k_tau, each) if len(times) > 1 else 0.0
     duration = float(times[-1] - times[0]) if len(times) > 1 else 0.0
     tilt_held = completed and _peak(tilt[held]) <= band
     heading_held = completed and _peak(yaw[held]) <= band
@@ -138,7 +147,18 @@ def metrics(result: ClosedLoopResult, efficiency: float = DEFAULT_EFFICIENCY) ->
         float(np.count_nonzero(np.any(result.saturation != 0, axis=1))) * dt,
         energy, energy / duration if duration > 0 else 0.0,
         tilt_held, heading_held, tilt_held and heading_held, altitude_held, departed,
+        *_battery(result),
     )  # fmt: skip
+
+
+def _battery(result: ClosedLoopResult) -> tuple[float | None, ...]:
+    """Final charge and voltage, lowest voltage, final reachable omega_max; Nones."""
+    if result.battery is None or not len(result.battery):
+        return (None, None, None, None)
+    charge, voltage, scale = result.battery[-1]
+    top = max(r.omega_max for r in result.airframe.rotors)
+    return (float(charge), float(voltage), float(np.min(result.battery[:, 1])),
+            float(scale) * top)  # fmt: skip
 
 
 def step_responses(result: ClosedLoopResult) -> list[StepResponse]:
@@ -178,7 +198,7 @@ def flown(result: ClosedLoopResult) -> float:
     return float(result.times[-1])
 
 
-def report(result: ClosedLoopResult, efficiency: float = DEFAULT_EFFICIENCY) -> dict[str, Any]:
+def report(result: ClosedLoopResult, efficiency: float | None = None) -> dict[str, Any]:
     """What `mixer-py sim --scenario --json` prints (keys: docs/simulation.md)."""
     s = result.scenario
     return {
@@ -203,7 +223,8 @@ def report_text(report: dict[str, Any]) -> str:
     head = f"{report['scenario']} on {report['airframe']} ({report['algorithm']}, "
     lines = [head + f"{report['rate']:g} Hz): {report['status_text']} at {report['flown']:.3f} s"]
     lines += [f"  {key:<26} {value:.6g}" if isinstance(value, float) else
-              f"  {key:<26} {value}" for key, value in report["metrics"].items()]  # fmt: skip
+              f"  {key:<26} {value}" for key, value in report["metrics"].items()
+              if value is not None or key not in BATTERY_KEYS]  # fmt: skip
     for step in report["steps"]:
         settle = "never" if step["settle_time"] is None else f"{step['settle_time']:.3f} s"
         lines.append(f"  step {step['axis']} to {step['target_deg']:g} deg at {step['time']:g} s:"

@@ -24,7 +24,9 @@ class MotorModel:
     """Per-rotor motor data, N rotors in file order.
 
     omega_min, omega_max: signed speed limits in rad/s; time_constant: tau in s (0 = none);
-    reversible: rotors that accept negative commands; thrust_model_factor: f in [0, 1].
+    reversible: rotors that accept negative commands; thrust_model_factor: f in [0, 1];
+    speed_scale: the reachable share of omega_max, in [0, 1] (battery sag, sim/battery.py):
+    a command y gives speed_scale * omega_max * sqrt(t).
     """
 
     omega_min: Vector
@@ -32,6 +34,7 @@ class MotorModel:
     time_constant: Vector
     reversible: NDArray[np.bool_]
     thrust_model_factor: float = 0.0
+    speed_scale: float = 1.0
 
     @classmethod
     def from_airframe(cls, airframe: Airframe, thrust_model_factor: float = 0.0) -> MotorModel:
@@ -55,7 +58,8 @@ class MotorModel:
         """Commanded speed omega_cmd in rad/s of motor commands y (clamped to their range)."""
         y = np.clip(command, np.where(self.reversible, -1.0, 0.0), 1.0)
         t = thrust_from_command(y, self.thrust_model_factor)
-        return self.clamp_speed(np.sign(t) * self.omega_max * np.sqrt(np.abs(t)))
+        top = self.speed_scale * self.omega_max
+        return self.clamp_speed(np.sign(t) * top * np.sqrt(np.abs(t)))
 
     def command_from_speed(self, omega: Vector) -> Vector:
         """The motor command y whose steady-state speed is omega (rad/s), the inverse."""

@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 
 from ..airframe import Airframe, Vector
-from .energy import Battery, HoverPower, run_energy, shaft_power
+from .energy import Battery, HoverPower, rotor_efficiency, run_energy, shaft_power
+from .energy_report import drain_lines, pack_report
 from .open_loop import Trajectory
 from .rotation import euler_from_quaternion, quaternion_from_euler
 
@@ -22,8 +23,9 @@ def _quaternions(trajectory: Trajectory) -> Vector:
 
 
 def sim_report(
-    airframe: Airframe, trajectory: Trajectory, settings: dict[str, Any], efficiency: float
-) -> dict[str, Any]:
+    airframe: Airframe, trajectory: Trajectory, settings: dict[str, Any],
+    efficiency: float | None = None,
+) -> dict[str, Any]:  # fmt: skip
     """What `mixer-py sim --json` prints: the settings, the final state and a summary."""
     final, final_q = trajectory.final, _quaternions(trajectory)[-1]
     return {
@@ -44,13 +46,15 @@ def sim_report(
     }
 
 
-def _summary(airframe: Airframe, trajectory: Trajectory, efficiency: float) -> dict[str, float]:
+def _summary(airframe: Airframe, trajectory: Trajectory, efficiency: float | None) -> (
+        dict[str, Any]):  # fmt: skip
     q = _quaternions(trajectory)
     # the tilt is the angle between body z and earth z: R_world_body[2, 2] = cos(tilt)
     cos_tilt = np.clip(1.0 - 2.0 * (q[:, 1] ** 2 + q[:, 2] ** 2), -1.0, 1.0)
     k_tau = np.array([r.k_tau for r in airframe.rotors])
     times, position = trajectory.times, trajectory.position
-    electrical = run_energy(times, trajectory.rotor_speed, k_tau, efficiency)
+    each = rotor_efficiency(airframe, efficiency)  # None: the airframe's, else 0.8
+    electrical = run_energy(times, trajectory.rotor_speed, k_tau, each)
     duration = float(times[-1] - times[0])
     return {
         "duration": duration,
@@ -61,7 +65,7 @@ def _summary(airframe: Airframe, trajectory: Trajectory, efficiency: float) -> d
         "max_speed": float(np.linalg.norm(trajectory.velocity, axis=1).max()),
         "max_tilt_deg": float(np.degrees(np.arccos(cos_tilt)).max()),
         "max_angular_rate": float(np.linalg.norm(trajectory.angular_velocity, axis=1).max()),
-        "efficiency": efficiency,
+        "efficiency": float(each[0]) if np.all(each == each[0]) else each.tolist(),
         "electrical_energy": electrical,
         "mean_electrical_power": electrical / duration if duration > 0 else 0.0,
         "final_shaft_power": float(shaft_power(k_tau, trajectory.final.rotor_speed).sum()),
@@ -90,10 +94,14 @@ def sim_text(report: dict[str, Any]) -> str:
             f"  max displacement  {summary['max_displacement']:.6g} m; "
             f"max tilt {summary['max_tilt_deg']:.4g} deg",
             f"  energy            {summary['electrical_energy']:.6g} J electrical "
-            f"(efficiency {summary['efficiency']:g}; "
+            f"(efficiency {_efficiency(summary['efficiency'])}; "
             f"mean {summary['mean_electrical_power']:.4g} W)",
         ]
     )
+
+
+def _efficiency(value: float | list[float]) -> str:
+    return ", ".join(f"{v:g}" for v in value) if isinstance(value, list) else f"{value:g}"
 
 
 def write_trajectory_csv(path: str | Path, airframe: Airframe, trajectory: Trajectory) -> None:
@@ -130,7 +138,8 @@ def energy_report(
              "shaft_power": p.shaft_power, "electrical_power": p.electrical_power,
              "efficiency": p.efficiency, "ideal_power": p.ideal_power,
              "figure_of_merit": p.figure_of_merit, "endurance": p.endurance,
-             "thrust_to_weight": p.thrust_to_weight}
+             "thrust_to_weight": p.thrust_to_weight, "radius": p.radius,
+             "pack": pack_report(airframe, p)}
             for airframe, p in powers
         ],
     }  # fmt: skip
@@ -153,6 +162,7 @@ def energy_text(report: dict[str, Any]) -> str:
             f"{cell(a['electrical_power']):>9}{cell(a['endurance'], 1 / 60):>11}"
             f"{cell(a['thrust_to_weight'], 1, 2):>7}{cell(a['figure_of_merit'], 1, 2):>6}"
         )
+    lines += drain_lines(report["airframes"])
     lines.append(
         "hover at level attitude; throttle = speed / omega_max and command = motor command y "
         "(largest rotor); shaft power k_tau |omega|^3; electrical = shaft / efficiency"

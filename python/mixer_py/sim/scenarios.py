@@ -91,7 +91,9 @@ class Scenario:
     (250-1000); algorithm: mixer algorithm; payload: extra mass in kg at the centre of
     gravity, known to the controller; hold_from: start of the window (s) where the
     "held" metrics are judged; climb_speed: the controller's climb limit in m/s; wind: the
-    air's velocity (steady and turbulent), which the aerodynamics of the airframe feel."""
+    air's velocity (steady and turbulent), which the aerodynamics of the airframe feel;
+    failure_tables: a stopped rotor switches clip and px4 to its failure table
+    (tables.failure_tables, mixer/failover.hpp) in the cycle it stops."""
 
     name: str
     description: str
@@ -102,17 +104,20 @@ class Scenario:
     failures: tuple[MotorFailure, ...] = ()
     payload: float = 0.0
     rate: float = 1000.0
-    algorithm: str = "px4"
+    algorithm: str = "prioritized"
     hold_from: float = 1.0
     climb_speed: float = 5.0
     wind: Wind = CALM
+    failure_tables: bool = False
+    body: str | None = None  # a body file (--body) for the airframe file
 
     def loaded_airframe(self) -> Airframe:
         """The airframe file with the payload added to the body's mass (inertia kept: a
         point mass at the centre of gravity). AirframeError or ValueError if unusable."""
-        base = load_airframe(self.airframe)
+        base = load_airframe(self.airframe, self.body)
         if base.body is None:
-            raise ValueError(f"{base.source_file}: no body (mass and inertia): cannot fly")
+            raise ValueError(f"{base.source_file}: no body (mass and inertia): cannot fly; "
+                             "give --body FILE")  # fmt: skip
         body = replace(base.body, mass=base.body.mass + self.payload)
         return replace(base, body=body)
 

@@ -75,7 +75,8 @@ class VehicleModel:
         """The model of an airframe; `gravity` overrides the body's g (0 for no gravity)."""
         body = airframe.body
         if body is None:
-            raise AirframeError(airframe.source_file, "no body (mass and inertia): cannot fly")
+            raise AirframeError(airframe.source_file, "no body (mass and inertia): cannot fly; "
+                                "give --body FILE")  # fmt: skip
         axes = np.array([r.J_TP * r.spin * r.axis for r in airframe.rotors]).T
         return cls(
             mass=body.mass,

@@ -11,6 +11,7 @@ from __future__ import annotations
 from .build import mixer_tables
 from .cpp_header import cpp_header, cpp_identifier
 from .cpp_limits import CPP_MAX_ROTORS, check_cpp_usable
+from .failure_tables import failure_tables
 from .generate import FORMATS, Format, generate_file, render
 from .json_tables import load_tables_json, tables_json
 from .model import (
@@ -37,6 +38,7 @@ __all__ = [
     "check_cpp_usable",
     "cpp_header",
     "cpp_identifier",
+    "failure_tables",
     "generate_file",
     "load_tables_json",
     "mixer_tables",

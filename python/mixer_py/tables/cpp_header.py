@@ -88,8 +88,25 @@ def _table_initializer(tables: MixerTables) -> list[str]:
     ]  # fmt: skip
 
 
-def cpp_header(tables: MixerTables, content_hash: str, generator_version: str) -> str:
-    """The header text. content_hash: sha256 hex of the airframe file's bytes."""
+def _failure_initializer(tables: MixerTables, failure: tuple[MixerTables, ...]) -> list[str]:
+    """failure_tables[i]: rotor i failed (tables.failure_tables), for mixer::FailoverMixer."""
+    n, m = len(tables.rotor_names), len(tables.axes)
+    lines = ["// failure_tables[i]: rotor i failed, the others' pseudo-inverse with the healthy",
+             "// scales (docs/mixer.md section 6); for mixer::FailoverMixer (mixer/failover.hpp).",
+             f"inline constexpr mixer::MixerTables<{n}, {m}> failure_tables[{n}] = {{"]  # fmt: skip
+    for name, table in zip(tables.rotor_names, failure, strict=True):
+        body = _table_initializer(table)[1:-1]
+        lines += [f"{INDENT}{{  // {cpp_string(name)[1:-1]} failed",
+                  *(INDENT + line for line in body), f"{INDENT}}},"]  # fmt: skip
+    return [*lines, "};", ""]
+
+
+def cpp_header(
+    tables: MixerTables, content_hash: str, generator_version: str,
+    failure: tuple[MixerTables, ...] = (),
+) -> str:  # fmt: skip
+    """The header text. content_hash: sha256 hex of the airframe file's bytes; failure: the
+    failure tables (one per rotor, tables.failure_tables) or () for none."""
     n = len(tables.rotor_names)
     names = ", ".join(cpp_string(name) for name in tables.rotor_names)
     note = textwrap.wrap(tables.note, 92, break_on_hyphens=False)
@@ -112,6 +129,7 @@ def cpp_header(tables: MixerTables, content_hash: str, generator_version: str) -
         "",
         *_table_initializer(tables),
         "",
+        *(_failure_initializer(tables, failure) if failure else []),
         f"static_assert(tables.rotor_count == {n}, \"rotor count\");",
         f"static_assert(tables.axis_count == {len(tables.axes)}, \"axis count\");",
         "",

@@ -12,6 +12,7 @@ from ..common.version import __version__
 from .build import mixer_tables
 from .cpp_header import cpp_header
 from .cpp_limits import check_cpp_usable
+from .failure_tables import failure_tables
 from .json_tables import tables_json
 from .model import Frame, MixerTables, Normalization
 
@@ -19,12 +20,15 @@ Format = Literal["cpp", "json"]
 FORMATS: tuple[Format, ...] = ("cpp", "json")
 
 
-def render(tables: MixerTables, fmt: Format, content_hash: str) -> str:
-    """The file text in the given format, stamped with this mixer_py version."""
+def render(
+    tables: MixerTables, fmt: Format, content_hash: str, failure: tuple[MixerTables, ...] = ()
+) -> str:
+    """The file text in the given format, stamped with this mixer_py version; failure: the
+    failure tables to add (failure_tables.py), or () for none."""
     if fmt == "cpp":
-        return cpp_header(tables, content_hash, __version__)
+        return cpp_header(tables, content_hash, __version__, failure)
     if fmt == "json":
-        return tables_json(tables, content_hash, __version__)
+        return tables_json(tables, content_hash, __version__, failure)
     raise ValueError(f"unknown format {fmt!r} (one of {', '.join(FORMATS)})")
 
 
@@ -34,8 +38,10 @@ def generate_file(
     fmt: Format,
     frame: Frame | None = None,
     normalization: Normalization = "native",
+    with_failure_tables: bool = False,
 ) -> MixerTables:
-    """Read the airframe, make its tables and write them; returns the tables.
+    """Read the airframe, make its tables (and, when asked, one failure table per rotor:
+    failure_tables.py) and write them; returns the healthy tables.
 
     Raises AirframeError/ValueError (bad airframe, no table, a table the C++ mixer cannot
     use: tables.cpp_limits) or OSError (cannot write).
@@ -47,5 +53,8 @@ def generate_file(
         content_hash = file_sha256(airframe_path)
     except OSError as exc:
         raise OSError(f"{airframe_path}: cannot read: {exc.strerror or exc}") from None
-    write_atomic(output, render(tables, fmt, content_hash))
+    failure = failure_tables(airframe, tables) if with_failure_tables else ()
+    for table in failure:
+        check_cpp_usable(table, str(airframe_path))
+    write_atomic(output, render(tables, fmt, content_hash, failure))
     return tables

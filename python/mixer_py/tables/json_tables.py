@@ -22,9 +22,13 @@ MATRIX_KEYS = ("mix", "effectiveness")
 
 
 def tables_document(
-    tables: MixerTables, content_hash: str, generator_version: str
-) -> dict[str, Any]:
-    """The JSON object, as Python values (numbers as float, in table axis order)."""
+    tables: MixerTables, content_hash: str, generator_version: str,
+    failure: tuple[MixerTables, ...] = (),
+) -> dict[str, Any]:  # fmt: skip
+    """The JSON object, as Python values (numbers as float, in table axis order); with
+    failure tables, "failure_mix": one mix per rotor, that rotor failed (its other fields
+    are the healthy table's; docs/mixer.md section 6)."""
+    extra = {"failure_mix": [f.mix.tolist() for f in failure]} if failure else {}
     return {
         "format": FORMAT,
         "airframe": tables.airframe,
@@ -43,17 +47,25 @@ def tables_document(
         "hash": content_hash,
         "hash_algorithm": "sha256 of the airframe file's bytes",
         "generator_version": generator_version,
+        **extra,
     }
 
 
-def tables_json(tables: MixerTables, content_hash: str, generator_version: str) -> str:
+def tables_json(
+    tables: MixerTables, content_hash: str, generator_version: str,
+    failure: tuple[MixerTables, ...] = (),
+) -> str:  # fmt: skip
     """The JSON text: two-space indent, one matrix row per line, a final newline."""
-    document = tables_document(tables, content_hash, generator_version)
+    document = tables_document(tables, content_hash, generator_version, failure)
     lines = []
     for key, value in document.items():
         if key in MATRIX_KEYS:
             rows = ",\n".join(f"    {json.dumps(row)}" for row in value)
             text = f"[\n{rows}\n  ]"
+        elif key == "failure_mix":
+            mixes = ",\n".join("    [\n" + ",\n".join(f"      {json.dumps(row)}" for row in mix)
+                                + "\n    ]" for mix in value)  # fmt: skip
+            text = f"[\n{mixes}\n  ]"
         else:
             text = json.dumps(value)
         lines.append(f"  {json.dumps(key)}: {text}")
