@@ -87,13 +87,19 @@ def test_cpp_equals_the_reference(
     assert differ.mean() < 1e-3
 
 
-# Not strict: the prioritized headers change under another part of the work, and the rows
-# that fail change with them (make it strict, or drop it, once they settle).
-@pytest.mark.xfail(strict=False, reason=(
-    "prioritized headers (mixer/prioritized*.hpp) with 13 to 16 rotors: on 300 rows, 13x4 "
-    "has a row off by 0.34, 16x4 an iteration-cap flag the reference has not, 13x6 rows off "
-    "by 1.4e-3 (an earlier build hit the 96-iteration cap in 2 to 14 % of rows)"))
-def test_prioritized_equals_the_reference(tables: MixerTables) -> None:
+# 13 rotors: known float32 misses of the tie-break (docs/prioritized.md section 3, "Known
+# misses"): the levels equal the reference's, but where the set of optimal outputs is a
+# sliver thinner than float32 resolves (13x4 row 96: an LP pins motor 0 at 0.23147 while the
+# C++ direction leaves the bounds by 1.4e-7) the least-squares point differs by up to 0.34.
+KNOWN_TIE_BREAK_MISSES = {13}
+
+
+def test_prioritized_equals_the_reference(tables: MixerTables, request: pytest.FixtureRequest,
+                                          ) -> None:  # fmt: skip
+    if tables.mix.shape[0] in KNOWN_TIE_BREAK_MISSES:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=(
+            "float32 tie-break on a near-degenerate optimal face: 13x4 one row off by 0.34, "
+            "13x6 rows off by 1.4e-3 (the levels agree)")))
     c = commands(tables, 300, seed=tables.mix.shape[0])
     got = mix_commands(tables, c, MixerSettings("prioritized", budget=0.5, yaw_reserve=0.2))
     ref = reference_mix(as_float32(tables), c, algorithm="prioritized", budget=0.5,

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import zlib
+from dataclasses import replace
 from functools import cache
 from typing import Any, NamedTuple
 
@@ -22,6 +23,8 @@ from lp_oracle import DEFAULT_ORDER, Optimum, Table, levels_of, motor_limits, pr
 from lp_oracle import saturating_demands as draw_demands
 from mixer_py import load_airframe, mixer_tables
 from mixer_py.mixer import ReferenceResult, reference_mix
+from mixer_py.sim.loop import run_closed_loop
+from mixer_py.sim.scenarios import MotorFailure, scenario
 from mixer_py.tables import MixerTables
 
 AIRFRAME_FILES = {
@@ -214,3 +217,57 @@ def test_idle_floors_raise_t_hi_to_t0_or_fall_back_to_clip():
             context = f"{name}, idle {idle}, failed {failed}"
             assert_levels_equal(demands, result.achieved, optimum, tables.axes, 0.0, context)
     assert seen == {(False, False), (True, True), (True, False)}
+
+
+# Closed-loop demands NFX6 met with a rotor stopped at 0.5 s and the yaw released (cycle of
+# a 2.5 s motor_stop run): no attitude scale above 0 (or only a small one) is attainable.
+# After the pivot on a tiny d_j the tableau's rows reach 1e7, so the float64 residue of an
+# exact 0 cleared PIVOT_TOL and was pivoted on; the basis went near-singular and the thrust
+# level stopped at t = 0 (rotor 2) or left s_att short (rotor 5). reference_simplex.py.
+SIM_DEMANDS = [
+    (2, 1081, [-0.00013020759797655046, -0.0004125865234527737, -1.0, 7.187824667198583e-05,
+               1.0025623708997955e-07, 0.4446278214454651]),
+    (2, 1244, [5.419254375738092e-05, 9.277540084440261e-05, -1.0, -0.00037194215110503137,
+               -1.3294219570525456e-05, 0.4457762837409973]),
+    (2, 1315, [7.981921044120099e-07, 6.403816996680689e-07, -1.0, -0.0003273390466347337,
+               -0.00016347442578990012, 0.44616594910621643]),
+    (5, 581, [-1.1390810641387361e-06, 1.1894064044781771e-07, -1.0, -4.6559733846152085e-10,
+              5.895934407362802e-09, 0.43985074758529663]),
+]  # fmt: skip
+# |d_g| below which s_g is not compared: under 1e-6 the s_g of an achieved vector is rounding
+# over rounding; s_force comes last, and under 1e-3 the oracle's 1e-9 slack on s_yaw alone
+# buys more than 1e-4 of it (rotor 0, cycle 1414: |d_force| 4e-4, s_force 1.2e-4 against
+# the reference's 0, which is the maximum at the reference's own s_yaw).
+POSED = {"s_att": 1e-6, "s_yaw": 1e-6, "s_force": 1e-3}
+
+
+def assert_sim_levels_equal(rotor: int, demands: np.ndarray, context: str) -> None:
+    tables = tables_of("nfx6")
+    stopped = np.arange(6) == rotor
+    result = prioritized_reference(tables, demands, stopped=stopped)
+    optimum = prioritized_optimum(table(tables, (rotor,)), result.demand)
+    got = levels_of(tables.axes, result.demand, result.achieved)
+    np.testing.assert_allclose(got.thrust_error, optimum.thrust_error, atol=LEVEL_TOL,
+                               err_msg=f"thrust, {context}")  # fmt: skip
+    for level, axes in (("s_att", [0, 1]), ("s_yaw", [2]), ("s_force", [3, 4])):
+        posed = np.linalg.norm(result.demand[:, axes], axis=1) >= POSED[level]
+        np.testing.assert_allclose(getattr(got, level)[posed], getattr(optimum, level)[posed],
+                                   atol=LEVEL_TOL, err_msg=f"{level}, {context}")  # fmt: skip
+
+
+@pytest.mark.parametrize(("rotor", "cycle", "demand"), SIM_DEMANDS)
+def test_closed_loop_demands_with_a_rotor_stopped_keep_every_level(rotor, cycle, demand):
+    assert_sim_levels_equal(rotor, np.array([demand]), f"rotor {rotor}, cycle {cycle}")
+    result = prioritized_reference(tables_of("nfx6"), [demand], stopped=np.arange(6) == rotor)
+    assert result.achieved[0, -1] == pytest.approx(demand[-1], abs=LEVEL_TOL)  # thrust kept
+
+
+@pytest.mark.parametrize("rotor", range(6))
+def test_every_nfx6_single_failure_sim_demand_keeps_every_level(rotor):
+    """The demands of a fresh 2.5 s run (rotor stopped at 0.5 s), every cycle after it."""
+    chosen = scenario("motor_stop", AIRFRAMES / "nfx6.toml", failures=(MotorFailure(rotor, 0.5),))
+    run = run_closed_loop(replace(chosen, duration=2.5, hold_from=1.5))
+    after = run.times >= 0.5
+    demands = run.achieved[after].astype(np.float64) + run.unallocated[after]
+    assert demands.shape[0] >= 1900
+    assert_sim_levels_equal(rotor, demands, f"rotor {rotor}, sim")

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import AIRFRAMES
+from lp_oracle import Table, motor_limits, prioritized_optimum
 from mixer_py import load_airframe
 from mixer_py.analysis import failure_case
 from mixer_py.mixer import MixerSettings, mix_commands, reference_mix
@@ -88,11 +89,10 @@ def test_nfx6_with_a_stopped_rotor_does_what_the_analysis_says(rotor):
     yaw, thrust = (tables.axes.index(a) for a in ("yaw", "thrust"))
     torque = result.achieved[late, yaw] * tables.scales[yaw]
     lift = result.achieved[late, thrust] * tables.scales[thrust]
-    # every cycle lifts but a few (a degenerate demand where the C++ allocator still gives
-    # all-zero outputs: rotor 2, docs/prioritized.md "Known misses"; the one it gave before
-    # is test_cpp_prioritized_keeps_the_thrust_when_attitude_is_out_of_reach below)
+    # every cycle lifts (degenerate demands once gave all-zero outputs in C++:
+    # test_cpp_prioritized_keeps_the_thrust_when_attitude_is_out_of_reach below)
     lifting = lift > 0.0
-    assert np.mean(lifting) >= 0.99
+    assert lifting.all()
     weight = airframe.body.mass * airframe.body.gravity
     assert np.allclose(torque[lifting] / lift[lifting], low / weight, rtol=0.03)
 
@@ -116,14 +116,28 @@ def test_nfx6_holding_its_heading_after_a_failure_gets_no_thrust(rotor):
     assert thrust[1] == pytest.approx(weight, rel=1e-4)
 
 
-def test_cpp_prioritized_keeps_the_thrust_when_attitude_is_out_of_reach():
-    """A demand the NFX6 sim met with rotor 0 stopped and the yaw released (cycle 1608):
-    no attitude scale above 0 is attainable (an LP says so), thrust 0.46 is (up to 0.5)."""
+@pytest.mark.parametrize(("rotor", "demand", "thrust"), [
+    # rotor 0 stopped, the yaw released (cycle 1608 of the sim)
+    (0, [1.0916099e-06, 1.8919708e-04, -1.0, 3.6966217e-06, 9.0813315e-05, 0.46017712],
+     0.46017712),
+    # rotor 2 (cycle 1668): a float32 residue of an exact 0 in the row of the fixed s_att
+    # was taken as a pivot (bounded_simplex.hpp), and the thrust level stopped at t = 0
+    (2, [-1.1013811e-03, -1.3157644e-03, -1.0, -7.7439856e-04, -8.8712422e-04, 0.44699723],
+     0.44699723),
+])  # fmt: skip
+def test_cpp_prioritized_keeps_the_thrust_when_attitude_is_out_of_reach(rotor, demand, thrust):
+    """Demands the NFX6 sim met with a rotor stopped and the yaw released: no attitude scale
+    above 0 is attainable, the demanded thrust is; the LP oracle, the numpy reference and
+    the C++ allocator must all keep it."""
     airframe = load_airframe(AIRFRAMES / "nfx6.toml")
     tables = mixer_tables(airframe)
-    demand = [1.0916099e-06, 1.8919708e-04, -1.0, 3.6966217e-06, 9.0813315e-05, 0.46017712]
-    stopped = np.arange(6) == 0
+    stopped = np.arange(6) == rotor
+    lo, hi = motor_limits(tables.output_min, tables.output_max, (rotor,))
+    optimum = prioritized_optimum(Table(tables.axes, tables.effectiveness, tables.mix, lo, hi),
+                                  demand)  # fmt: skip
+    assert optimum.s_att[0] == pytest.approx(0.0, abs=1e-6)
+    assert optimum.achieved[0, -1] == pytest.approx(thrust, abs=1e-5)
     ref = reference_mix(tables, [demand], algorithm="prioritized", stopped=stopped)
-    assert ref.achieved[0, -1] == pytest.approx(0.46017712, abs=1e-6)
-    out = mix_commands(tables, [demand], MixerSettings("prioritized"), stopped=[0])
+    assert ref.achieved[0, -1] == pytest.approx(thrust, abs=1e-6)
+    out = mix_commands(tables, [demand], MixerSettings("prioritized"), stopped=[rotor])
     assert out.achieved[0, -1] == pytest.approx(ref.achieved[0, -1], abs=1e-4)

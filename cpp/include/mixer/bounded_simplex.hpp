@@ -144,6 +144,15 @@ float simplex_step(Simplex<R, C>& s, int q, float direction) {
       size = magnitude;
     }
   }
+  if (p >= 0 && size < kPivotTolerance) {  // only a fixed variable's row: a float32 residue
+    float largest = kPivotTolerance;         // (0 exactly) would give a near-singular basis,
+    int e = -1;                              // so the fixed variable leaves on its row's
+    for (int j = 0; j < s.cols; ++j) {       // largest entry instead (x unchanged): step 0
+      const float v = s.t[p][j] < 0.0f ? -s.t[p][j] : s.t[p][j];
+      if (!s.basic[j] && s.lb[j] < s.ub[j] && v > largest) largest = v, e = j;
+    }
+    if (e >= 0) { simplex_pivot(s, p, e); return 0.0f; }
+  }
   for (int i = 0; i < s.rows; ++i) {
     s.x[s.basis[i]] -= direction * s.t[i][q] * best;
   }

@@ -22,7 +22,7 @@ namespace mixer {
 inline constexpr float kViolationTolerance = 1e-6f;  // row violated by less (over |row|): met
 inline constexpr float kDependenceTolerance = 1e-4f;  // |z| below this (over |row|): dependent
 inline constexpr float kNoStep = 3.0e38f;             // "infinite" step length
-inline constexpr float kRoundingViolation = 1e-5f;    // (over |row|) a dependent row: met
+inline constexpr float kRoundingViolation = 1e-5f;    // (over |row| per active row): met
 
 template <int N>
 struct DualActiveSet {
@@ -120,8 +120,9 @@ bool add_row(DualActiveSet<N>& q, int add, float (&w)[N], int& left) {
     }
     const float step = full < partial ? full : partial;
     if (!(step < kNoStep)) {  // no step: the row depends on the active ones
-      // violated by rounding only (w a vertex of the active rows): met; it stays out
-      q.is_active[add] = slack >= -kRoundingViolation * q.norm[add];
+      // violated by rounding only (w a vertex of the active rows): met; it stays out. The
+      // rounding of w grows with the active rows it solves (float32, up to k = 12 here)
+      q.is_active[add] = slack >= -kRoundingViolation * static_cast<float>(q.size) * q.norm[add];
       return q.is_active[add];
     }
     for (int a = 0; a < q.size; ++a) q.mult[a] -= step * r[a];

@@ -91,12 +91,36 @@ def pivot(tab: Tableau, p: int, q: int) -> None:
     tab.basis[p] = q
 
 
+def residue_pivot(tab: Tableau, p: int, q: int, alpha: float, delta: float) -> bool:
+    """A degenerate step (row p's basic variable moves by alpha delta, ~0) whose pivot is a
+    rounding residue of an exact 0 relative to its row (after a pivot on a tiny d_j the
+    row's entries reach 1e7, so a residue clears PIVOT_TOL): pivoting there would make
+    the basis near-singular. Instead that variable leaves on its row's largest entry
+    (x unchanged; outside Bland's rule, the cycle's budget still bounds it) and the next
+    iteration picks again. True when done so."""
+    row = np.abs(tab.t[p])
+    if abs(alpha * delta) > PIVOT_TOL or row[q] >= PIVOT_TOL * row.max():
+        return False
+    is_basic = np.zeros(row.size, dtype=bool)
+    is_basic[tab.basis] = True
+    row[is_basic | (tab.lb >= tab.ub)] = 0.0
+    e = int(np.argmax(row))
+    if row[e] <= row[q]:
+        return False
+    leaving = tab.basis[p]
+    tab.x[leaving] = tab.lb[leaving] if alpha > 0 else tab.ub[leaving]  # where it stops
+    pivot(tab, p, e)
+    return True
+
+
 def step(tab: Tableau, q: int, direction: float) -> bool:
     """Move x_q in its direction as far as the bounds allow; False if nothing stops it."""
     p, delta = ratio_test(tab, q, direction)
     if not np.isfinite(delta):
         return False
     alpha = direction * tab.t[:, q]
+    if p >= 0 and residue_pivot(tab, p, q, float(alpha[p]), delta):
+        return True
     tab.x[tab.basis] -= alpha * delta
     tab.x[q] += direction * delta
     if p < 0:
