@@ -16,7 +16,7 @@ from ..airframe import load_airframe
 from ..common.files import refuse_overwriting_inputs
 from ..mixer import ALGORITHMS
 from ..sim.energy import DEFAULT_EFFICIENCY
-from ..sim.loop import RATE_RANGE, run_closed_loop
+from ..sim.loop import RATE_RANGE, check_loop_flyable, run_closed_loop
 from ..sim.metrics import report as scenario_report
 from ..sim.metrics import report_text as scenario_text
 from ..sim.motor import MotorModel
@@ -209,6 +209,7 @@ def run_open_loop_command(args: argparse.Namespace) -> int:
     if engine == "cpp" and attitude != "quaternion":
         return fail("--engine cpp integrates a quaternion attitude: use --attitude quaternion")
     try:
+        check_loop_flyable(airframe, dt)
         model = VehicleModel.from_airframe(airframe)
         motors = MotorModel.from_airframe(airframe)
         schedule = read_speed_schedule(args.open_loop, model.rotor_names)

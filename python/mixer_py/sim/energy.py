@@ -19,6 +19,7 @@ import numpy as np
 
 from ..airframe import Airframe, Vector
 from ..allocation import hover_solution, thrust_to_weight
+from ..common.errors import AirframeError
 from .battery import BatteryPoint, battery_point, discharge, reference_voltage
 from .motor import MotorModel
 
@@ -86,6 +87,12 @@ class HoverPower:
     endurance_limited: bool = False
 
 
+# Racing quads reach a thrust-to-weight of 10-15, no multirotor 100; far beyond, the hover
+# point sits at a vanishing fraction of omega_max and the endurance grows without bound
+# (a mass of 1e-200 kg gave 1e300 minutes): a body that is not this airframe's.
+MAX_THRUST_TO_WEIGHT = 1e3
+
+
 def rotor_efficiency(airframe: Airframe, efficiency: float | None = None) -> Vector:
     """Per rotor motor * ESC efficiency: `efficiency` if given, else the rotor's, else
     DEFAULT_EFFICIENCY."""
@@ -147,6 +154,12 @@ def hover_power(
     hover = hover_solution(airframe)
     if not hover.feasible:
         raise ValueError(f"{airframe.source_file}: no hover: {hover.reason}")
+    ratio = thrust_to_weight(airframe)
+    if ratio is not None and ratio > MAX_THRUST_TO_WEIGHT:
+        raise AirframeError(airframe.source_label, f"thrust-to-weight {ratio:.3g} (more than "
+                            f"{MAX_THRUST_TO_WEIGHT:g}): the mass, k_f or omega_max is off by "
+                            "orders of magnitude; no hover point or endurance to report",
+                            key="body.mass")  # fmt: skip
     speed = np.array(hover.omega)
     k_tau = np.array([r.k_tau for r in airframe.rotors])
     shaft_each = shaft_power(k_tau, speed)

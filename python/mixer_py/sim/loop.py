@@ -145,6 +145,13 @@ def run_closed_loop(
     return _result(flight, events, status, state[:samples], [r[:samples] for r in record])
 
 
+def check_loop_flyable(airframe: Airframe, step: float = PLANT_DT) -> None:
+    """AirframeError unless this loop's plant, stepped by `step` (s), can fly the airframe
+    (sim/flyable.py; the open loop asks too, with its own step)."""
+    check_flyable(airframe, LoopScales(step, ENVELOPE_SPEED, ENVELOPE_RATE,
+                                       MAX_CYCLES / RATE_RANGE[1]))  # fmt: skip
+
+
 def _prepare(scenario: Scenario, variation: PlantVariation | None = None) -> _Flight:
     cycles = round(scenario.duration * scenario.rate)
     if not (RATE_RANGE[0] <= scenario.rate <= RATE_RANGE[1] and 0 < cycles <= MAX_CYCLES):
@@ -159,8 +166,7 @@ def _prepare(scenario: Scenario, variation: PlantVariation | None = None) -> _Fl
         failure.check(airframe.rotor_count, airframe.source_file)
     tables = mixer_tables(airframe)
     check_cpp_usable(tables, airframe.source_file)
-    check_flyable(airframe, LoopScales(PLANT_DT, ENVELOPE_SPEED, ENVELOPE_RATE,
-                                       MAX_CYCLES / RATE_RANGE[1]))  # fmt: skip
+    check_loop_flyable(airframe)
     gains = replace(ControllerGains.from_airframe(airframe), max_climb=scenario.climb_speed)
     controller = Controller.from_airframe(airframe, tables, gains)
     settings = MixerSettings(algorithm=scenario.algorithm)
