@@ -276,6 +276,8 @@ def _fly(
     command = np.zeros(len(flight.tables.axes))  # the controller's, table axis order
     winds, noise, pack = flight.winds, flight.noise, flight.pack
     seen = np.zeros(state.shape[1])  # the state with sensor noise
+    axes = flight.tables.axes
+    yaw_axis = axes.index("yaw") if "yaw" in axes else -1  # read only once the yaw is released
     for k in range(flight.cycles):
         while pending and pending[-1].cycle <= k:
             target = _apply(flight, pending.pop(), y)
@@ -293,7 +295,7 @@ def _fly(
             seen[6:10] /= math.sqrt(float(seen[6:10] @ seen[6:10]))
         law.step(row if noise is None else seen, dt, command, desired[k])
         if flight.released_yaw is not None:  # the heading is given up (yaw_release.py)
-            command[flight.tables.axes.index("yaw")] = flight.released_yaw
+            command[yaw_axis] = flight.released_yaw
         out = mixer.mix_one(command, dt)
         y[:] = outputs[k] = out.outputs
         achieved[k], unallocated[k] = out.achieved, out.unallocated
