@@ -4,9 +4,9 @@ their own header next to the portable code they must equal).
 cpp/tests/fast_path_equality.cpp hashes every result of 20,000 clip cycles on a generated
 table. Built with __SSE2__ (Mixer::mix takes clip_cycle_sse2 for 4-axis tables of any rotor
 count, with inert padding motors up to a multiple of 4), without it (a Cortex-M's paths:
-section 5 in one unrolled pass, finish_scalar.hpp) and with MIXER_PORTABLE_ONLY (the
-portable steps only), the hashes must be equal; and a fault planted in the fast path must change
-the hash, so the fast path really ran.
+clip_cycle_scalar.hpp for clip, section 5 in one unrolled pass, finish_scalar.hpp, for the
+others) and with MIXER_PORTABLE_ONLY (the portable steps only), the hashes must be equal; and
+a fault planted in a fast path must change the hash, so the fast path really ran.
 """
 
 from __future__ import annotations
@@ -92,3 +92,20 @@ def test_a_fault_in_the_fast_path_changes_the_hash(tmp_path):
     portable_planted = build_and_run(tmp_path, header, faulty, PORTABLE, "portable_planted")
     assert planted != good
     assert portable_planted == good  # the portable build never runs the fast path
+
+
+def test_a_fault_in_the_scalar_clip_cycle_changes_the_hash(tmp_path):
+    # The Cortex-M clip cycle (clip_cycle_scalar.hpp) is what a build without __SSE2__ runs
+    # for clip: a fault planted in it shows in that build's hash and in no other.
+    header = generated_header(tmp_path, AIRFRAMES / "octa_x.toml")
+    faulty = tmp_path / "include"
+    shutil.copytree(INCLUDE, faulty)
+    scalar = faulty / "mixer" / "clip_cycle_scalar.hpp"
+    text = scalar.read_text()
+    clamp = "clamp_value(sum, bounds[i][0], bounds[i][1])"
+    assert text.count(clamp) == 1
+    scalar.write_text(text.replace(clamp, "clamp_value(sum, bounds[i][0], bounds[i][0])"))
+    good = build_and_run(tmp_path, header, INCLUDE, SCALAR, "scalar_good")
+    planted = build_and_run(tmp_path, header, faulty, SCALAR, "scalar_planted")
+    assert planted != good
+    assert build_and_run(tmp_path, header, faulty, [], "sse2_planted") == good

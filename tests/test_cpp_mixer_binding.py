@@ -206,3 +206,26 @@ def test_a_move_of_exactly_one_slew_step_is_not_limited() -> None:
     out = mixer.mix_batch(commands, 0.004)
     np.testing.assert_array_equal(out.outputs, np.repeat(thrust[:, None], 4, axis=1))
     np.testing.assert_array_equal(out.flags, [0, 0, 0, 0])
+
+
+def test_a_result_block_is_reused_only_once_nothing_refers_to_it() -> None:
+    # mix_batch takes its last result block again when every array of that result is gone
+    # (bind_mixer_run.cpp): a result still held, or a view of one, is never written over.
+    rng = np.random.default_rng(7)
+    first, second = (rng.uniform(-1.0, 1.0, (64, 4)).astype(np.float32) for _ in range(2))
+    mixer = px4_quad_x_mixer()
+    expected = {name: px4_quad_x_mixer().mix_batch(c).outputs for name, c in
+                (("first", first), ("second", second))}  # fmt: skip
+    held = mixer.mix_batch(first)
+    view = mixer.mix_batch(first).motor_limit[::2]  # its result dropped, a view kept
+    limits = view.copy()
+    again = mixer.mix_batch(second)
+    assert np.array_equal(held.outputs, expected["first"])
+    assert np.array_equal(view, limits)
+    assert np.array_equal(again.outputs, expected["second"])
+    pointer = again.outputs.ctypes.data
+    del again
+    reused = mixer.mix_batch(first)  # nothing refers to the last block: taken again
+    assert reused.outputs.ctypes.data == pointer
+    assert np.array_equal(reused.outputs, expected["first"])
+    assert np.array_equal(held.outputs, expected["first"]) and np.array_equal(view, limits)

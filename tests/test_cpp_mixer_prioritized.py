@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import AIRFRAMES, PX4_GEOMETRIES
+from lp_oracle import Table, motor_limits, prioritized_optimum
 from mixer_py import _core, load_airframe, mixer_tables, reference_mix
 from mixer_py.mixer import MixerSettings, cpp_mixer
 from mixer_py.mixer.reference import TableArrays
@@ -21,6 +22,8 @@ PATHS = {
     "quad_deadcat": PX4_GEOMETRIES / "quad_deadcat.toml",
     "coax_x8": AIRFRAMES / "coax_x8.toml",
     "reversible_quad": AIRFRAMES / "reversible_quad.toml",
+    "y6": AIRFRAMES / "y6.toml",  # coaxial pairs: parallel roll, pitch and thrust columns
+    "hex_ppnnpn": AIRFRAMES / "hex_ppnnpn.toml",
 }
 TABLES = {name: mixer_tables(load_airframe(path)) for name, path in PATHS.items()}
 ORDERS = [
@@ -38,14 +41,20 @@ def as_float32(tables):
 
 
 def both(tables, commands, stopped, **settings):
-    """(C++ batch, reference result) for the same float32 commands and settings."""
+    """(C++ batch, reference result) for the same float32 commands and settings. The
+    reference solves the float64 tables the C++ tables are rounded from: rounding to
+    float32 turns y6's coaxial pairs (lower column 0.8 of the upper one in roll, pitch and
+    thrust) 2e-8 rad off parallel (ratios 0.79999997 and 0.80000004), and on that table the
+    exact optimum loses the yaw: with thrust fixed at its level's optimum, s_yaw rises
+    5e7 times any slack on it (HiGHS: 0 at slack 0, 0.05 at 1e-9, 0.95 from 1e-7), which no
+    float32 solver can resolve. On the other airframes both give the same figures."""
     commands = np.asarray(commands, dtype=np.float32)
     mixer = cpp_mixer(tables, MixerSettings("prioritized", **settings))
     mixer.set_stopped(list(stopped))
     got = mixer.mix_batch(commands)
     options = {k: v for k, v in settings.items() if k != "order"}
     order = settings.get("order", ORDERS[0])
-    ref = reference_mix(as_float32(tables), commands.astype(np.float64), algorithm="prioritized",
+    ref = reference_mix(tables, commands.astype(np.float64), algorithm="prioritized",
                         stopped=stopped, order=order, **options)  # fmt: skip
     return got, ref
 
@@ -82,6 +91,20 @@ def test_cpp_equals_the_reference_on_random_saturating_demands(name):
     # moves by 1e4 times an earlier one's rounding (docs/prioritized.md section 3)
     assert np.mean(error <= 1e-5) >= 0.998, np.sort(error)[-5:]
     assert error.max() <= 1e-3
+
+
+def test_y6_keeps_the_yaw_its_coaxial_pairs_allow():
+    # the reference, given the float32-rounded table, returned yaw 0 here (see both)
+    tables = TABLES["y6"]
+    demand = np.array([[-0.5751696, -0.46483637, 0.87843966, 0.89162132]], dtype=np.float32)
+    got, ref = both(tables, demand, np.zeros(6, dtype=bool))
+    lo, hi = motor_limits(tables.output_min, tables.output_max)
+    posed = Table(tables.axes, tables.effectiveness, tables.mix, lo, hi)
+    optimum = prioritized_optimum(posed, demand.astype(np.float64))
+    assert optimum.s_yaw[0] > 0.9  # the oracle keeps most of the yaw (s_att 1 first)
+    np.testing.assert_allclose(ref.achieved, optimum.achieved, atol=1e-6)
+    np.testing.assert_allclose(got.achieved, optimum.achieved, atol=1e-5)
+    np.testing.assert_allclose(got.outputs, ref.outputs, atol=1e-5)
 
 
 @pytest.mark.parametrize("name", ["quad_x", "nfx6"])

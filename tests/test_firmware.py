@@ -61,10 +61,11 @@ def run_target(elf: Path) -> dict[str, str]:
     return hashes(done.stdout + done.stderr)  # semihosting writes to QEMU's stderr
 
 
-def run_host(tmp: Path, name: str) -> dict[str, str]:
+def run_host(tmp: Path, name: str, extra: tuple[str, ...] = ()) -> dict[str, str]:
+    """The same vectors built for the host (extra: more g++ flags)."""
     header = generated(tmp, name)
-    exe = tmp / f"host_{name}"
-    command = ["g++", "-std=gnu++17", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+    exe = tmp / f"host_{name}{len(extra)}"
+    command = ["g++", "-std=gnu++17", "-O2", *extra, "-Wall", "-Wextra", "-Wpedantic", "-Werror",
                "-fno-exceptions", "-fno-rtti", "-I", str(REPO / "cpp" / "include"), "-I",
                str(REPO / "cpp" / "tests"), "-isystem",
                "/usr/include/eigen3", "-include", str(header),
@@ -85,6 +86,16 @@ def hashes(output: str) -> dict[str, str]:
 def test_the_target_mixes_bit_for_bit_like_the_host(name, tmp_path):
     target = run_target(build_target(tmp_path, name))
     assert target == run_host(tmp_path, name)
+
+
+@pytest.mark.parametrize("name", ["hex_x", "coax_x8", "reversible_quad"])
+def test_the_scalar_px4_path_mixes_like_the_sse2_path_on_the_host(name, tmp_path):
+    # Without __SSE2__ (a Cortex-M's paths, as tests/test_cpp_fast_paths.py builds them) px4
+    # runs px4_scalar.hpp: its bit windows skip motors inside their limits, which must give
+    # the SSE2 path's floats on frames the target test does not build: unusable entries
+    # (coax_x8's coaxial pairs), output_min < 0 (reversible_quad), six rotors.
+    scalar = run_host(tmp_path, name, ("-U__SSE2__", "-DEIGEN_DONT_VECTORIZE"))
+    assert scalar == run_host(tmp_path, name)
 
 
 @pytest.mark.parametrize("optimize", ["-O2", "-Os", "-O2;-DNDEBUG", "-Os;-DNDEBUG"])
@@ -120,5 +131,7 @@ def test_a_one_algorithm_image_links_it_alone_with_its_mixers_in_flash(tmp_path)
         size = subprocess.run(["arm-none-eabi-size", "-A", str(elf)], capture_output=True,
                               text=True, check=True).stdout  # fmt: skip
         assert re.search(r"^\.data\s+0\s", size, flags=re.MULTILINE)
-    assert "desaturate" not in symbols_of["Clip"] and "desaturate" in symbols_of["Px4"]
+    # px4's functions take its prepared columns (Px4Column): in the px4 image only
+    assert "Px4Column" not in symbols_of["Clip"] and "Px4Column" in symbols_of["Px4"]
+    assert "desaturate" not in symbols_of["Clip"]
     assert all("prioritized_mix" not in nm for nm in symbols_of.values())

@@ -35,6 +35,8 @@ AIRFRAME_FILES = {
     "quad_deadcat": PX4_GEOMETRIES / "quad_deadcat.toml",
     "coax_x8": AIRFRAMES / "coax_x8.toml",
     "reversible_quad": AIRFRAMES / "reversible_quad.toml",
+    "y6": AIRFRAMES / "y6.toml",  # coaxial pairs: parallel roll, pitch and thrust columns
+    "hex_ppnnpn": AIRFRAMES / "hex_ppnnpn.toml",
 }
 DEMANDS_PER_AIRFRAME = 2000
 BUDGETS = (0.0, 0.5, 1.0)

@@ -51,11 +51,11 @@ MIXER_INLINE void mix_linear(const float (&columns)[M][N], const float (&demand)
 
 // The whole clip algorithm: lo, hi dim N, normalized thrust. x: dim N. One loop over the
 // motors, the sum over the axes unrolled in it: each motor's x is summed (in table order,
-// as mix_linear) and clamped in registers.
+// as mix_linear) and clamped in registers. (Not unrolled on a Cortex-M: there the common
+// clip cycle is clip_cycle_scalar.hpp, and this loop runs the rare ones in less flash.)
 template <int N, int M>
 MIXER_INLINE void clip_mix(const float (&columns)[M][N], const float (&demand)[M],
                            const float (&lo)[N], const float (&hi)[N], float (&x)[N]) {
-  MIXER_UNROLL_SCALAR
   for (int i = 0; i < N; ++i) {
     float sum = columns[0][i] * demand[0];
     MIXER_UNROLL

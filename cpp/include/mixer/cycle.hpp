@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "mixer/clip.hpp"
+#include "mixer/clip_cycle_scalar.hpp"
 #include "mixer/config.hpp"
 #include "mixer/ensure.hpp"
 #include "mixer/feedback.hpp"
@@ -20,6 +21,7 @@
 #include "mixer/prioritized.hpp"
 #include "mixer/px4_column.hpp"
 #include "mixer/px4_desaturate.hpp"
+#include "mixer/px4_scalar.hpp"
 #include "mixer/result.hpp"
 #include "mixer/sanitize.hpp"
 #include "mixer/state.hpp"
@@ -71,6 +73,10 @@ MIXER_INLINE std::uint32_t algorithm_outputs(const PreparedTables<N, M, P>& p,
     }
   }
   if constexpr (L::kPx4) {
+#if !defined(__SSE2__)
+    px4_mix_scalar(p.px4_columns, p.px4_plan, demand, p.px4_limits, lo, hi, y);  // no SIMD
+    return 0u;
+#else
     if constexpr (kPadding<N>) {  // with inert padding motors, 4-wide (padding.hpp)
       alignas(16) float x[Padding<N, M>::P];
       px4_outputs(p.padded.px4_columns, p.index, p.config.airmode, demand, x);
@@ -78,13 +84,15 @@ MIXER_INLINE std::uint32_t algorithm_outputs(const PreparedTables<N, M, P>& p,
     } else {
       px4_outputs(p.px4_columns, p.index, p.config.airmode, demand, y);
     }
+#endif
     clamp_to_limits(y, lo, hi);
   }
   return 0u;
 }
 
 // Section 5: everything the final commands y produce (thrust, feedback, limit codes).
-template <int N, int M, bool P>
+// kRare: the cycle is a rare one (the Mixer has a fast path for its common cycle).
+template <bool kRare, int N, int M, bool P>
 MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y)[N],
                                const bool (&stopped)[N], bool any_stopped,
                                const float (&sanitized)[M], const float (&demand)[M],
@@ -96,12 +104,19 @@ MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y
   }
   const float(&thrust)[N] = p.nonlinear ? curve : y;
 #if !defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
-  // No SIMD (a Cortex-M): the same in one unrolled pass (finish_scalar.hpp).
-  finish_scalar(p.effectiveness_columns, p.clip_bounds, y, thrust, sanitized, demand, result);
-  for (int i = 0; i < N && any_stopped; ++i) {
-    result.motor_limit[i] = stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
+  // No SIMD (a Cortex-M): the same in one unrolled pass (finish_scalar.hpp), or in a
+  // rolled one for a rare cycle (clip_cycle_scalar.hpp: less flash).
+  if constexpr (kRare) {
+    finish_rolled(p.effectiveness_columns, p.clip_bounds, y, thrust, stopped, sanitized, demand,
+                  result);
+    return;
+  } else {
+    finish_scalar(p.effectiveness_columns, p.clip_bounds, y, thrust, sanitized, demand, result);
+    for (int i = 0; i < N && any_stopped; ++i) {
+      result.motor_limit[i] = stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
+    }
+    return;
   }
-  return;
 #endif
   for (int i = 0; i < N; ++i) {
     result.outputs[i] = y[i];
@@ -119,13 +134,11 @@ MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y
 
 // Every cycle, with the portable loops (dt checked here: MIXER_ENSURE). Stopped motors
 // (section 4.4) run through the same algorithm code with their limits lo = hi = 0.
+// mix_sanitized: from the sanitized command and demand (dim M) and the flags so far.
 template <typename L, int N, int M, bool P>
-MIXER_INLINE void mix_cycle(const PreparedTables<N, M, P>& p, MixerState<N>& state,
-                            const float (&command)[M], float dt, MixResult<N, M>& result) {
-  alignas(16) float sanitized[M];
-  alignas(16) float demand[M];
-  std::uint32_t flags = p.config_flags;
-  flags |= sanitize_command(command, p.index.lower, sanitized, demand);
+MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>& state,
+                                const float (&sanitized)[M], const float (&demand)[M],
+                                std::uint32_t flags, float dt, MixResult<N, M>& result) {
   if (!MIXER_ENSURE(is_finite(dt) && dt >= 0.0f, "dt must be finite and >= 0 s")) {
     dt = 0.0f;
     flags |= kFlagEnsureFailed;
@@ -167,8 +180,18 @@ MIXER_INLINE void mix_cycle(const PreparedTables<N, M, P>& p, MixerState<N>& sta
   MIXER_UNROLL_SCALAR
   for (int i = 0; i < N; ++i) state.previous[i] = y[i];
   state.initialised = true;
-  finish_cycle(p, y, state.stopped, stopped, sanitized, demand, result);
+  finish_cycle<L::only(Algorithm::Clip)>(p, y, state.stopped, stopped, sanitized, demand, result);
   result.flags = flags;
+}
+
+template <typename L, int N, int M, bool P>
+MIXER_INLINE void mix_cycle(const PreparedTables<N, M, P>& p, MixerState<N>& state,
+                            const float (&command)[M], float dt, MixResult<N, M>& result) {
+  alignas(16) float sanitized[M];
+  alignas(16) float demand[M];
+  const std::uint32_t flags =
+      p.config_flags | sanitize_command(command, p.index.lower, sanitized, demand);
+  mix_sanitized<L>(p, state, sanitized, demand, flags, dt, result);
 }
 
 MIXER_FP_STRICT_END

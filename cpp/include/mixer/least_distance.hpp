@@ -152,23 +152,24 @@ int least_distance_tiebreak(const NullSpace<N>& space, const float (&target)[N],
                             const float (&lo)[N], const float (&hi)[N], float (&u)[N],
                             int left) {
   if (space.k == 0) return left;
-  DualActiveSet<N> q{};
+  DualActiveSet<N> q;  // rows, bounds and norms set below; no row is active yet
   q.k = space.k;
+  for (bool& active : q.is_active) active = false;
   float p[N];
   for (int i = 0; i < N; ++i) p[i] = u[i];
-  for (int c = 0; c < q.k; ++c) {
+  bool same = true;  // u = P a* already (the closed form's start): p = u
+  for (int i = 0; i < N; ++i) same &= target[i] == u[i];
+  for (int c = 0; c < q.k && !same; ++c) {
     float dot = 0.0f;
     for (int i = 0; i < N; ++i) dot += space.z[c][i] * (target[i] - u[i]);
     for (int i = 0; i < N; ++i) p[i] += dot * space.z[c][i];
   }
   for (int i = 0; i < N; ++i) {
-    float norm = 0.0f;
     for (int c = 0; c < q.k; ++c) {
       q.row[i][c] = space.z[c][i];
       q.row[N + i][c] = -space.z[c][i];
-      norm += space.z[c][i] * space.z[c][i];
     }
-    q.norm[i] = q.norm[N + i] = square_root(norm);
+    q.norm[i] = q.norm[N + i] = space.row_norm[i];
     q.bound[i] = lo[i] - p[i];
     q.bound[N + i] = p[i] - hi[i];
   }

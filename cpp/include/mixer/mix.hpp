@@ -7,14 +7,15 @@
 // constexpr constructor (a constexpr Mixer is data in flash; a table or config that fails
 // its check then fails to compile, at the MIXER_ENSURE), and runs the cycle on it
 // (cycle.hpp; on a Cortex-M unrolled, with section 5 in one pass: finish_scalar.hpp)
-// or, where SSE2 allows, the register-only clip cycle that equals it bit for bit
-// (clip_cycle_sse2.hpp). Mixer<N, M> links every algorithm; Mixer<N, M, Algorithm::Clip>
+// or the register-only clip cycle that equals it bit for bit (clip_cycle_sse2.hpp where
+// SSE2 allows, clip_cycle_scalar.hpp without SIMD). Mixer<N, M> links every algorithm; Mixer<N, M, Algorithm::Clip>
 // only the listed ones (linked.hpp). The free function mix() does the same in one call,
 // rebuilding that data each time. No heap, no exceptions, loops bounded by N and M.
 #pragma once
 
 #include <cstdint>
 
+#include "mixer/clip_cycle_scalar.hpp"
 #include "mixer/clip_cycle_sse2.hpp"
 #include "mixer/config.hpp"
 #include "mixer/cycle.hpp"
@@ -81,6 +82,24 @@ class Mixer {
         return;
       }
     }
+#elif !defined(MIXER_PORTABLE_ONLY)
+    if constexpr (L::has(Algorithm::Clip)) {
+      // No SIMD (a Cortex-M): the common clip cycle, stopped motors included, in one pass
+      // kept in registers (clip_cycle_scalar.hpp); any other goes to mix_rare, given the
+      // command sanitized here (one copy of sanitize_command in flash).
+      alignas(16) float sanitized[M];
+      alignas(16) float demand[M];
+      const std::uint32_t flags = prepared_.config_flags |
+          sanitize_command(command, prepared_.index.lower, sanitized, demand);
+      if (prepared_.plain_clip && is_finite(dt) && dt >= 0.0f) {
+        clip_cycle_scalar(prepared_.mix_columns, prepared_.effectiveness_columns,
+                          prepared_.clip_bounds, sanitized, demand, state, result);
+        result.flags = flags;
+        return;
+      }
+      mix_rare(state, sanitized, demand, flags, dt, result);
+      return;
+    }
 #endif
     mix_general(state, command, dt, result);
   }
@@ -92,6 +111,13 @@ class Mixer {
   MIXER_NOINLINE void mix_general(MixerState<N>& state, const float (&command)[M], float dt,
                                   MixResult<N, M>& result) const {
     mix_cycle<L>(prepared_, state, command, dt, result);
+  }
+
+  // mix_general from the sanitized command (the Cortex-M clip cycle's rare ones), out of line.
+  MIXER_NOINLINE void mix_rare(MixerState<N>& state, const float (&sanitized)[M],
+                               const float (&demand)[M], std::uint32_t flags, float dt,
+                               MixResult<N, M>& result) const {
+    mix_sanitized<L>(prepared_, state, sanitized, demand, flags, dt, result);
   }
 
   PreparedTables<N, M, L::kPrioritized> prepared_;  // everything derived from (tables, config)

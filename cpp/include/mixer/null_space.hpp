@@ -18,8 +18,10 @@ inline constexpr float kNullSpaceTolerance = 1e-3f;  // relative part left: a ne
 template <int N>
 struct NullSpace {
   static_assert(N >= 1 && N <= kMaxRotors, "rotor count must be in [1, 16]");
-  float z[N][N];  // z[c]: column c of Z (dim N), orthonormal, for c < k
-  int k = 0;      // dimension of the null space, N - rank(E)
+  float z[N][N];     // z[c]: column c of Z (dim N), orthonormal, for c < k
+  float row_norm[N];  // |Z_i|, row i of Z (the tie-break's row norms)
+  float projector[N][N];  // Z Z^T (symmetric): projector[i] = Z Z_i^T (tiebreak_one_row.hpp)
+  int k = 0;         // dimension of the null space, N - rank(E)
 };
 
 namespace detail {
@@ -85,6 +87,16 @@ NullSpace<N> make_null_space(const float (&columns)[N][M]) {
   for (int c = 0; c < space.k; ++c) {
     for (int i = 0; i < N; ++i) {
       space.z[c][i] = basis[rank + c][i];
+    }
+  }
+  for (int i = 0; i < N; ++i) {
+    float norm = 0.0f;
+    for (int c = 0; c < space.k; ++c) norm += space.z[c][i] * space.z[c][i];
+    space.row_norm[i] = square_root(norm);
+    for (int j = 0; j < N; ++j) {
+      float dot = 0.0f;
+      for (int c = 0; c < space.k; ++c) dot += space.z[c][i] * space.z[c][j];
+      space.projector[i][j] = dot;
     }
   }
   return space;

@@ -124,16 +124,31 @@ MIXER_INLINE bool slew_commands(float step, const MixerState<N>& state, bool sto
   return limited;
 }
 
-// True if some motor is stopped: the N flags read as whole 64-bit words (one test for up
-// to eight motors instead of a byte loop).
+// True if some motor is stopped: the N flags read as whole words (one test for up to eight
+// motors instead of a byte loop), each word loaded straight into a register: copying the
+// flags into a zeroed stack array first made a count that is not a multiple of 8 read back
+// one word from several smaller stores (a failed store forwarding, on x86 ~10 cycles).
 template <int N>
 MIXER_INLINE bool any_stopped(const bool (&stopped)[N]) {
-  constexpr int kWords = (N + 7) / 8;
-  std::uint64_t words[kWords] = {};
-  std::memcpy(words, stopped, sizeof stopped);
   std::uint64_t any = 0u;
-  for (int w = 0; w < kWords; ++w) {
-    any |= words[w];
+  for (int i = 0; i + 8 <= N; i += 8) {
+    std::uint64_t word = 0u;
+    std::memcpy(&word, stopped + i, sizeof word);
+    any |= word;
+  }
+  constexpr int kTail = N % 8;  // the last kTail flags: 4, 2 and 1 bytes
+  if constexpr (kTail >= 4) {
+    std::uint32_t word = 0u;
+    std::memcpy(&word, stopped + (N - kTail), sizeof word);
+    any |= word;
+  }
+  if constexpr (kTail % 4 >= 2) {
+    std::uint16_t word = 0u;
+    std::memcpy(&word, stopped + (N - kTail % 4), sizeof word);
+    any |= word;
+  }
+  if constexpr (kTail % 2 == 1) {
+    any |= stopped[N - 1] ? 1u : 0u;
   }
   return any != 0u;
 }

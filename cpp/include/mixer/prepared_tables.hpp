@@ -50,6 +50,8 @@ struct PreparedTables {
   std::conditional_t<kPadding<N>, Padding<N, M>, NoPadding> padded{};  // padding.hpp
   MixerConfig config{};
   Px4Column<N> px4_columns[M] = {};  // the mix columns prepared for desaturation
+  Px4Plan px4_plan{};                // their steps for config.airmode (px4_scalar.hpp)
+  Px4Window px4_limits{};            // limits.lo, .hi as one bit window (px4_scalar.hpp)
   alignas(16) float clip_bounds[N][kClipBounds] = {};  // lo, hi, at_lo, at_hi: finish_scalar
   alignas(16) float output_min[N] = {};
   alignas(16) float output_max[N] = {};
@@ -96,14 +98,21 @@ constexpr bool prepare_config(const MixerConfig& config,
   }
   if constexpr (kPrioritized) {
     if (prepared.config.algorithm == Algorithm::Prioritized && !prepared.prioritized_ready) {
-      prepared.prioritized =
-          make_prioritized_tables(prepared.effectiveness_columns, prepared.axes);
+      make_prioritized_tables(prepared.effectiveness_columns, prepared.mix_columns,
+                              prepared.axes, prepared.prioritized);
       prepared.prioritized_ready = true;
     }
   }
   prepared.config_flags = prepared.tables_flags | (valid ? 0u : kFlagEnsureFailed);
   prepared.limits = make_motor_limits(prepared.output_min, prepared.output_max,
                                       prepared.config.idle, prepared.config.thrust_model_factor);
+  if constexpr (kPrioritized) {
+    if (prepared.prioritized_ready) {
+      set_prioritized_limits(prepared.prioritized, prepared.mix_columns,
+                             prepared.effectiveness_columns, prepared.limits.lo,
+                             prepared.limits.hi);
+    }
+  }
   for (int i = 0; i < N; ++i) {
     prepared.clip_bounds[i][0] = prepared.limits.lo[i];
     prepared.clip_bounds[i][1] = prepared.limits.hi[i];
@@ -122,6 +131,12 @@ constexpr bool prepare_config(const MixerConfig& config,
     prepared.px4_columns[j] =
         make_px4_column<N>(prepared.mix_columns[j], prepared.output_min, prepared.output_max,
                            min_entry, prepared.config.yaw_headroom, control_allocator);
+  }
+  prepared.px4_plan = make_px4_plan(prepared.index, prepared.config.airmode);
+  prepared.px4_limits = Px4Window{0u, 0xffffffffu};
+  for (int i = 0; i < N && L::kPx4; ++i) {
+    prepared.px4_limits = intersect(
+        prepared.px4_limits, make_px4_window(prepared.limits.lo[i], prepared.limits.hi[i]));
   }
   if constexpr (kPadding<N>) {
     fill_padding(prepared.mix_columns, prepared.effectiveness_columns, prepared.limits,

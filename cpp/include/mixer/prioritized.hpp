@@ -16,6 +16,7 @@
 #include "mixer/config.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/least_distance.hpp"
+#include "mixer/prioritized_facets.hpp"
 #include "mixer/prioritized_levels.hpp"
 #include "mixer/prioritized_start.hpp"
 #include "mixer/prioritized_tables.hpp"
@@ -83,6 +84,45 @@ void mix_of_achieved(const float (&mix_columns)[M][N], const float (&effectivene
 
 }  // namespace detail
 
+namespace detail {
+
+// The LP (steps 2-5 of docs/prioritized.md section 3) into out (holding the clip output).
+// Out of line, as facet_mix is: the stack holds one of their frames at a time.
+template <int N, int M>
+MIXER_NOINLINE void lp_prioritized(const float (&mix_columns)[M][N],
+                                   const float (&effectiveness_columns)[N][M],
+                                   const PrioritizedTables<N, M>& p, const MixerConfig& config,
+                                   const float (&demand)[M], const float (&lo)[N],
+                                   const float (&hi)[N], PrioritizedOutput<N>& out) {
+  LpSimplex<N, M> s;
+  s.rows = p.rows;
+  s.left = kPrioritizedIterationCap;
+  float size[3] = {0.0f, 0.0f, 0.0f};
+  load_lp(effectiveness_columns, p, demand, lo, hi, s, size);
+  const bool crashed = crash_start(p.start, s, N, 3);
+  const SimplexStart start = crashed ? SimplexStart::Feasible : simplex_start(s, N + 4);
+  if (start != SimplexStart::Feasible) {
+    out.flags = start == SimplexStart::Infeasible ? kFlagAllocationInfeasible : kFlagIterationCap;
+    return;  // the clip output
+  }
+  float u[N];
+  bool done = false;
+  const RestAtBest<N, M> rest{mix_columns, p, demand, size, lo, hi, u};
+  const bool ok = optimize_levels(config, rest, s, done);
+  if (done) {
+    for (int i = 0; i < N; ++i) out.x[i] = u[i];
+    return;  // P a* inside the limits: the tie-break's answer
+  }
+  for (int i = 0; i < N; ++i) u[i] = s.x[i] > lo[i] ? (s.x[i] < hi[i] ? s.x[i] : hi[i]) : lo[i];
+  float target[N];
+  mix_of_achieved(mix_columns, effectiveness_columns, u, target);
+  const int left = least_distance_tiebreak(p.null_space, target, lo, hi, u, s.left);
+  for (int i = 0; i < N; ++i) out.x[i] = u[i];
+  out.flags = ok && left > 0 ? 0u : kFlagIterationCap;
+}
+
+}  // namespace detail
+
 // mix_columns, effectiveness_columns: the tables by column; demand: dim M (sanitized,
 // clamped); lo, hi: dim N, normalized thrust (stopped motors 0, 0).
 template <int N, int M>
@@ -92,40 +132,17 @@ MIXER_NOINLINE PrioritizedOutput<N> prioritized_mix(
     const float (&lo)[N], const float (&hi)[N]) {
   PrioritizedOutput<N> out;
   out.flags = 0u;
-  bool inside = true;
-  for (int i = 0; i < N; ++i) {
-    float sum = 0.0f;
-    for (int j = 0; j < M; ++j) sum += mix_columns[j][i] * demand[j];
-    inside &= sum >= lo[i] && sum <= hi[i];
-    out.x[i] = sum > lo[i] ? (sum < hi[i] ? sum : hi[i]) : lo[i];
+  alignas(16) float sum[N] = {};  // P d, axis by axis (loops the compiler makes 4-wide)
+  for (int j = 0; j < M; ++j)
+    for (int i = 0; i < N; ++i) sum[i] += mix_columns[j][i] * demand[j];
+  int outside = 0;
+  for (int i = 0; i < N; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
+  for (int i = 0; i < N; ++i) out.x[i] = sum[i] > lo[i] ? (sum[i] < hi[i] ? sum[i] : hi[i]) : lo[i];
+  if (outside == 0 || p.rows == 0) return out;
+  if (!facet_mix(p, config, demand, lo, hi, kPrioritizedIterationCap, out.x)) {
+    detail::lp_prioritized(mix_columns, effectiveness_columns, p, config, demand, lo, hi, out);
   }
-  if (inside || p.rows == 0) return out;
-  detail::LpSimplex<N, M> s;
-  s.rows = p.rows;
-  s.left = kPrioritizedIterationCap;
-  float size[3] = {0.0f, 0.0f, 0.0f};
-  detail::load_lp(effectiveness_columns, p, demand, lo, hi, s, size);
-  const bool crashed = crash_start(p.start, s, N, 3);
-  const SimplexStart start = crashed ? SimplexStart::Feasible : simplex_start(s, N + 4);
-  if (start != SimplexStart::Feasible) {
-    out.flags = start == SimplexStart::Infeasible ? kFlagAllocationInfeasible : kFlagIterationCap;
-    return out;  // the clip output
-  }
-  float u[N];
-  bool done = false;
-  const detail::RestAtBest<N, M> rest{mix_columns, p, demand, size, lo, hi, u};
-  const bool ok = detail::optimize_levels(config, rest, s, done);
-  if (done) {
-    for (int i = 0; i < N; ++i) out.x[i] = u[i];
-    return out;  // P a* inside the limits: the tie-break's answer
-  }
-  for (int i = 0; i < N; ++i) u[i] = s.x[i] > lo[i] ? (s.x[i] < hi[i] ? s.x[i] : hi[i]) : lo[i];
-  float target[N];
-  detail::mix_of_achieved(mix_columns, effectiveness_columns, u, target);
-  const int left = least_distance_tiebreak(p.null_space, target, lo, hi, u, s.left);
-  for (int i = 0; i < N; ++i) out.x[i] = u[i];
-  out.flags = ok && left > 0 ? 0u : kFlagIterationCap;
-  return out;
+  return out;  // flat tables: the closed form's (prioritized_facets.hpp), else the LP's
 }
 
 MIXER_FP_STRICT_END

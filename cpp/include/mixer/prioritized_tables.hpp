@@ -9,6 +9,8 @@
 #include "mixer/null_space.hpp"
 #include "mixer/prioritized_start.hpp"
 #include "mixer/tables.hpp"
+#include "mixer/zonotope.hpp"
+#include "mixer/zonotope_bounds.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -30,13 +32,17 @@ struct PrioritizedTables {
   int yaw = -1;              // table column of yaw, -1 if absent
   NullSpace<N> null_space;
   CrashBasis<M, N + 4> start;  // the stored feasible start (prioritized_start.hpp)
+  ZonotopeFacets<N> facets;    // the closed form's slabs (zonotope.hpp), limits set apart
+  bool right_inverse = false;  // E P = I on the used rows: P a* achieves a*
 };
 
 // columns: the effectiveness by column (dim N x M); axes: the table's (dim M).
+// Into p, in place (no temporary of its size on the stack).
 template <int N, int M>
-PrioritizedTables<N, M> make_prioritized_tables(const float (&columns)[N][M],
-                                                const Axis (&axes)[M]) {
-  PrioritizedTables<N, M> p{};
+void make_prioritized_tables(const float (&columns)[N][M], const float (&mix_columns)[M][N],
+                             const Axis (&axes)[M], PrioritizedTables<N, M>& p) {
+  p.rows = 0;
+  p.thrust = p.yaw = -1;
   for (int j = 0; j < M; ++j) {
     const Axis a = axes[j];
     const bool attitude = a == Axis::Roll || a == Axis::Pitch;
@@ -65,7 +71,26 @@ PrioritizedTables<N, M> make_prioritized_tables(const float (&columns)[N][M],
     a[r][N + kThrustOffset] = p.offset[j] == kThrustOffset ? -1.0f : 0.0f;
   }
   p.start = make_crash_basis(a, p.rows, thrust_row, N + kThrustOffset, N);
-  return p;
+  make_zonotope_facets<N, M>(columns, mix_columns, axes, p.facets);
+}
+
+// Whether E P = I on the LP rows to kRightInverse (the generator's tables: P = pinv(E)),
+// and the closed form's bounds for the limits lo, hi (dim N); prepare_config() calls it.
+inline constexpr float kRightInverse = 1e-5f;
+template <int N, int M>
+void set_prioritized_limits(PrioritizedTables<N, M>& p, const float (&mix_columns)[M][N],
+                            const float (&columns)[N][M], const float (&lo)[N],
+                            const float (&hi)[N]) {
+  bool identity = true;
+  for (int r = 0; r < p.rows; ++r) {
+    for (int c = 0; c < p.rows; ++c) {
+      float sum = r == c ? -1.0f : 0.0f;
+      for (int i = 0; i < N; ++i) sum += columns[i][p.lp_column[r]] * mix_columns[p.lp_column[c]][i];
+      identity &= sum < kRightInverse && sum > -kRightInverse;
+    }
+  }
+  p.right_inverse = identity;
+  if (p.facets.ready) set_zonotope_limits(p.facets, lo, hi);
 }
 
 MIXER_FP_STRICT_END

@@ -8,9 +8,12 @@
 
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 
+#include "mixer/axis_index.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/tables.hpp"
+#include "mixer/types.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -19,6 +22,41 @@ namespace mixer {
 // (weak actuators would make large gains; section 3.1).
 inline constexpr float kPx4MinEntry = FLT_EPSILON;
 inline constexpr float kPx4CaMinEntry = 0.2f;
+
+// Where a motor's x needs no work, for the scalar path (px4_scalar.hpp): x whose bit
+// pattern b has b - base <= span (unsigned) is a float inside [lo, hi]. There both gain
+// terms of desaturation have the signs that min(0, ...) and max(0, ...) ignore (see below),
+// so the motor adds none, and the final clip, clamp_value(x, lo, hi), is x itself. The
+// positive floats of [lo, hi] are one range of patterns: from bits(lo) if lo >= +0, from +0
+// if lo < 0, from the smallest positive if lo is -0 (clamp_value(+0, -0, hi) is -0); a
+// negative x wraps above the span. So for lo < 0 a negative x takes the full computation
+// (exact, only slower); for hi < 0 no x is inside (base is a NaN pattern, x is never NaN).
+// A motor that desaturation skips (|v| < min_entry) is inside for every x: for finite x its
+// terms have the ignored signs (x is finite: checked_tables.hpp bounds the mix). One window
+// serves all motors: the intersection of theirs (a motor outside it is only not skipped).
+struct Px4Window {
+  std::uint32_t base = 0u;
+  std::uint32_t span = 0u;
+};
+
+constexpr Px4Window make_px4_window(float lo, float hi, bool usable = true) {
+  const auto lo_bits = __builtin_bit_cast(std::uint32_t, lo);
+  const auto hi_bits = __builtin_bit_cast(std::uint32_t, hi);
+  const std::uint32_t first =
+      (lo_bits >> 31) == 0u ? lo_bits : (lo_bits == 0x80000000u ? 1u : 0u);
+  if (!usable) return {0u, 0xffffffffu};
+  if (!(lo <= hi) || (hi_bits >> 31) != 0u || hi_bits < first) return {0xffffffffu, 0u};
+  return {first, hi_bits - first};
+}
+
+// The patterns inside both a and b (each one range [base, base + span], which never wraps).
+constexpr Px4Window intersect(const Px4Window& a, const Px4Window& b) {
+  const std::uint32_t first = a.base > b.base ? a.base : b.base;
+  const std::uint32_t a_last = a.base + a.span;
+  const std::uint32_t b_last = b.base + b.span;
+  const std::uint32_t last = a_last < b_last ? a_last : b_last;
+  return first <= last ? Px4Window{first, last - first} : Px4Window{0xffffffffu, 0u};
+}
 
 // One mix column prepared for desaturation (dim N), with the gain bounds of the steps that
 // use it. For a usable motor (|v_i| >= min_entry) PX4's gain term is (lo - x) / v when x is
@@ -37,6 +75,8 @@ struct Px4Column {
   alignas(16) float down[N] = {};      // the bound whose excess lowers it
   alignas(16) float up_yaw[N] = {};    // the same with mix_yaw's raised upper limit
   alignas(16) float down_yaw[N] = {};  // (px4_yaw_limit)
+  Px4Window window{0u, 0xffffffffu};      // [lo, hi] and [lo, hi_yaw] (px4_yaw_limit) of
+  Px4Window window_yaw{0u, 0xffffffffu};  // every motor, as bits
 };
 
 // mix_yaw's raised upper limit of one motor: hi + headroom (px4) or hi + headroom (hi - lo)
@@ -62,6 +102,8 @@ constexpr Px4Column<N> make_px4_column(const float (&v)[N], const float (&lo)[N]
     column.down[i] = !usable ? FLT_MAX : (positive ? hi[i] : lo[i]);
     column.up_yaw[i] = !usable ? -FLT_MAX : (positive ? lo[i] : hi_yaw);
     column.down_yaw[i] = !usable ? FLT_MAX : (positive ? hi_yaw : lo[i]);
+    column.window = intersect(column.window, make_px4_window(lo[i], hi[i], usable));
+    column.window_yaw = intersect(column.window_yaw, make_px4_window(lo[i], hi_yaw, usable));
   }
   return column;
 }
@@ -72,6 +114,47 @@ template <int N>
 struct Px4Columns {
   const Px4Column<N>* column[kMaxAxes];
 };
+
+// PX4's sequence for one airmode as a list of steps on table columns (Px4Step), worked out
+// once per (tables, config) for the scalar path (px4_scalar.hpp): x = sum of d_j col(j) in
+// PX4's order (roll, pitch, x, y, thrust, and yaw in airmode 2), then the desaturations;
+// in airmodes 0 and 1 mix_yaw adds yaw after them. Absent axes have no step.
+enum class Px4StepKind : std::uint8_t { Add, Desaturate, Reduce, DesaturateYaw };
+struct Px4Step {
+  std::int8_t column = 0;
+  Px4StepKind kind = Px4StepKind::Add;
+};
+struct Px4Plan {
+  Px4Step step[2 * kMaxAxes + 1] = {};
+  int count = 0;
+};
+
+template <int M>
+constexpr Px4Plan make_px4_plan(const AxisIndex<M>& index, Airmode airmode) {
+  Px4Plan plan{};
+  auto put = [&plan, &index](Axis axis, Px4StepKind kind) {
+    const std::int8_t j = index.column[static_cast<int>(axis)];
+    if (j >= 0) plan.step[plan.count++] = Px4Step{j, kind};
+  };
+  constexpr Axis kSum[] = {Axis::Roll, Axis::Pitch, Axis::ForceX, Axis::ForceY, Axis::Thrust};
+  for (Axis axis : kSum) put(axis, Px4StepKind::Add);
+  if (airmode == Airmode::RollPitchYaw) {
+    put(Axis::Yaw, Px4StepKind::Add);
+    put(Axis::Thrust, Px4StepKind::Desaturate);
+    put(Axis::Yaw, Px4StepKind::Desaturate);
+    return plan;
+  }
+  if (airmode == Airmode::RollPitch) {
+    put(Axis::Thrust, Px4StepKind::Desaturate);
+  } else {
+    put(Axis::Thrust, Px4StepKind::Reduce);
+    for (int a = 0; a < 4; ++a) put(kSum[a], Px4StepKind::Desaturate);
+  }
+  put(Axis::Yaw, Px4StepKind::Add);
+  put(Axis::Yaw, Px4StepKind::DesaturateYaw);
+  put(Axis::Thrust, Px4StepKind::Reduce);
+  return plan;
+}
 
 MIXER_FP_STRICT_END
 }  // namespace mixer

@@ -43,8 +43,12 @@ MIXER_INLINE std::uint32_t sanitize_command(const float (&command)[M], const flo
     // On the bit pattern, branch-free: a non-finite entry (exponent all ones) becomes +0.
     std::uint32_t bits = 0u;
     std::memcpy(&bits, &command[j], sizeof bits);
-    const std::uint32_t non_finite = (bits & 0x7f800000u) == 0x7f800000u ? 1u : 0u;
-    bits &= non_finite - 1u;
+    // The exponent plus one unit of it reaches bit 31 only when all ones: that bit, spread
+    // over the word (all ones iff non-finite), is a mask with no compare (a compare, or a
+    // 0/1 value, made GCC lay the general cycle out with branches or a clz on a Cortex-M).
+    const std::uint32_t carry = ((bits & 0x7f800000u) + 0x00800000u) >> 31;
+    const std::uint32_t non_finite = 0u - carry;
+    bits &= ~non_finite;
     std::memcpy(&sanitized[j], &bits, sizeof bits);
     invalid |= non_finite;
     demand[j] = clamp_value(sanitized[j], lower[j], 1.0f);

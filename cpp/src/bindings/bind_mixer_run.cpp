@@ -53,9 +53,13 @@ Commands as_commands(const py::handle& obj, int m, int ndim) {
 // The result arrays as views of one numpy allocation: one malloc per call, not seven, which
 // glibc then reuses (seven live blocks of a few MB are returned to the kernel on free and
 // page-faulted in again on the next call: that cost more than the mixing).
+// The Mixer keeps the last call's block (Store::spare) and takes it again when nothing
+// else refers to it any more (every result array dropped) and it is of the size needed:
+// a fresh block of a large batch costs the kernel's zeroing of every page on first touch,
+// about as much as the mixing itself; the spare is released with the Mixer.
 class Block {
  public:
-  explicit Block(std::size_t bytes) : bytes_(static_cast<py::ssize_t>(bytes)) {}
+  Block(py::object& spare, std::size_t bytes) : bytes_(reuse(spare, bytes)) { spare = bytes_; }
   template <typename T>
   py::array_t<T> take(const Shape& shape) {
     py::ssize_t count = 1;
@@ -66,6 +70,14 @@ class Block {
   }
 
  private:
+  static py::array_t<std::uint8_t> reuse(const py::object& spare, std::size_t bytes) {
+    const auto size = static_cast<py::ssize_t>(bytes);
+    if (spare && spare.ref_count() == 1 && py::len(spare) == static_cast<std::size_t>(size)) {
+      return py::reinterpret_borrow<py::array_t<std::uint8_t>>(spare);
+    }
+    return py::array_t<std::uint8_t>(size);
+  }
+
   py::array_t<std::uint8_t> bytes_;
   py::ssize_t used_ = 0;
 };
@@ -79,7 +91,7 @@ py::object run(Store& s, const py::object& type, const py::handle& commands, dou
   const py::ssize_t k = ndim == 1 ? 1 : c.array().shape(0);
   const auto shape = [&](int w) { return ndim == 1 ? Shape{w} : Shape{k, w}; };
   const py::ssize_t kn = k * s.n, km = k * s.m;
-  Block b(static_cast<std::size_t>((2 * kn + 2 * km + k) * 4 + km + kn));
+  Block b(s.spare, static_cast<std::size_t>((2 * kn + 2 * km + k) * 4 + km + kn));
   auto out = b.take<float>(shape(s.n)), thrust = b.take<float>(shape(s.n));
   auto achieved = b.take<float>(shape(s.m)), unallocated = b.take<float>(shape(s.m));
   auto flags = b.take<std::uint32_t>(Shape{k});  // 4-byte entries first: aligned

@@ -32,13 +32,16 @@ using RunRows = void (*)(Store&, const Rows&);
 using RowTable = std::array<RunRows, 8>;
 
 // A float64 entry as float32: finite values beyond the float range saturate, so 1e300 is a
-// clamped demand and not an invalid entry.
+// clamped demand and not an invalid entry; inf and NaN stay (a NaN fails the compare).
+// Bit operations and compares, inline (std::fmin and std::fmax were two calls per entry).
 inline float to_float(double v) {
-  return static_cast<float>(std::isfinite(v) ? std::fmax(-3.4e38, std::fmin(v, 3.4e38)) : v);
+  const double size = std::fabs(v);
+  return static_cast<float>(size > 3.4e38 && size < HUGE_VAL ? std::copysign(3.4e38, v) : v);
 }
 
 template <int N, int M>
-void run_rows(Store& s, const Rows& r) {
+void run_rows(Store& s, const Rows& rows) {
+  const Rows r = rows;  // a local copy: its pointers stay in registers across the stores
   mixer::MixerTables<N, M> t{};
   for (int c = 0; c < M; ++c) {  // the padded table's columns, as mixer_store.hpp says
     const int a = s.padded[c];

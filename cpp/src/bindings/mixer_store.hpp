@@ -35,6 +35,7 @@ struct Store {  // what one Python Mixer owns; the row loop works on a private c
   mixer::MixerTables<kRotors, mixer::kMaxAxes> t{};  // padded: rows 0..n-1, all six columns
   mixer::MixerConfig config;
   mixer::MixerState<kRotors> state;
+  py::object spare;  // the last result block, reused once unreferenced (bind_mixer_run.cpp)
 };
 
 // Raises ValueError("Mixer: <message>") unless ok.

@@ -1,0 +1,171 @@
+// The prioritized allocator's closed form for flat tables (docs/prioritized.md section 3):
+// the levels of the default order (attitude, [yaw reserve], thrust, yaw) as ray casts
+// through the slabs of zonotope.hpp, no LP. Each level moves one variable along a ray from
+// the point the earlier levels fixed, with the later ones free over their segments; the
+// zonotope with those segments as generators bounds the ray by a ratio per slab. Then a*
+// is known, and the output is the tie-break's (least_distance.hpp) from u0 = P a* (E P = I:
+// P a* achieves a*, and it is the point of that fiber nearest P a*).
+#pragma once
+
+#include "mixer/config.hpp"
+#include "mixer/facet_fiber.hpp"
+#include "mixer/facet_ray.hpp"
+#include "mixer/fp_strict.hpp"
+#include "mixer/least_distance.hpp"
+#include "mixer/prioritized_tables.hpp"
+#include "mixer/tiebreak_one_row.hpp"
+#include "mixer/vectors.hpp"
+#include "mixer/zonotope.hpp"
+#include "mixer/zonotope_bounds.hpp"
+
+MIXER_FP_STRICT_BEGIN
+namespace mixer {
+
+namespace detail {
+
+MIXER_INLINE float clamp_to(float v, float lo, float hi) { return v > lo ? (v < hi ? v : hi) : lo; }
+
+}  // namespace detail
+
+// True when the default level order holds for `config` (attitude before thrust before yaw;
+// force has no demand in a flat table).
+inline bool facet_order(const MixerConfig& config) {
+  int at[4] = {};
+  for (int k = 0; k < 4; ++k) at[static_cast<int>(config.order[k])] = k;
+  return at[static_cast<int>(Group::Attitude)] < at[static_cast<int>(Group::Thrust)] &&
+         at[static_cast<int>(Group::Thrust)] < at[static_cast<int>(Group::Yaw)];
+}
+
+// What the levels read: the slabs for this cycle's limits, and the mix to try the rest at
+// best through (prioritized_levels.hpp's exit: if P a, the later levels at their best, is
+// inside the limits, it is the answer).
+template <int N, int M>
+struct FacetCycle {
+  const ZonotopeFacets<N>& z;
+  const float* lower;
+  const float* upper;
+  float t0_lo, t0_hi;  // zonotope_t0's interval for these bounds
+  bool square;         // E square (N = 4): no null space
+  const float (&lo)[N];
+  const float (&hi)[N];
+};
+
+// u = P a (a by the axes roll, pitch, yaw, thrust); true when inside the limits.
+template <int N, int M>
+bool mix_inside(const FacetCycle<N, M>& c, const float (&a)[4], float (&u)[N]) {
+  const float(&mix)[4][N] = c.z.mix;
+  const float a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+  alignas(16) float v[N];  // a local: no alias with the tables, so the loop is 4-wide
+  for (int i = 0; i < N; ++i) v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
+  int outside = 0;
+  for (int i = 0; i < N; ++i) outside += !(v[i] >= c.lo[i]) | !(v[i] <= c.hi[i]);
+  for (int i = 0; i < N; ++i) u[i] = v[i];
+  return outside == 0;
+}
+
+enum class FacetAnswer { Lp, Inside, TieBreak };
+
+// The levels: a*, and u = P a* (Inside: within the limits, the answer; TieBreak: not). Lp: no
+// zero-torque output below T_hi's raise (the LP decides the flag). demand: dim M.
+template <int N, int M>
+FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
+                         const float (&demand)[M], float (&a)[4], float (&u)[N]) {
+  const ZonotopeFacets<N>& z = c.z;
+  const float dr = demand[z.column[0]], dp = demand[z.column[1]];
+  const float dy = demand[z.column[2]], dt = demand[z.column[3]];
+  const float t0 = c.t0_lo > 0.0f ? c.t0_lo : 0.0f;  // T_0: the least such thrust, >= 0
+  if (!(t0 <= c.t0_hi)) return FacetAnswer::Lp;
+  float t_hi = dt + config.budget * (1.0f - dt);
+  t_hi = t0 > t_hi ? t0 : t_hi;  // raised to T_0
+  const float yaw_size = dy < 0.0f ? -dy : dy;
+  // |d_att| within a factor sqrt(2), enough for kParallelRay's scale (no root in the cycle)
+  const float att_size = (dr < 0.0f ? -dr : dr) + (dp < 0.0f ? -dp : dp);
+  const float demand4[4] = {dr, dp, dy, dt};
+  // d in Z: a* = d itself. (A square E has Z = P^-1 of the box: d is not, P d being out.)
+  if (!c.square && dt >= 0.0f && detail::in_zonotope(z, c.lower, c.upper, demand4)) {
+    for (int k = 0; k < 4; ++k) a[k] = demand4[k];
+    return mix_inside(c, a, u) ? FacetAnswer::Inside : FacetAnswer::TieBreak;
+  }
+  float lo, hi;
+  // Level 1: lambda = s_att, yaw over [0, d_yaw], thrust over [0, T_hi] free.
+  float s_att = 1.0f;
+  if (att_size > 0.0f) {
+    const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size,
+                     dy < 0.0f ? dy : 0.0f, dy < 0.0f ? 0.0f : dy, t_hi, z.begin[0], z.begin[4]};
+    detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, lo, hi);
+    s_att = detail::clamp_to(hi, 0.0f, 1.0f);
+  }
+  const float ar = s_att * dr, ap = s_att * dp;
+  const float at_best[4] = {ar, ap, dy, detail::clamp_to(dt, 0.0f, t_hi)};
+  if (mix_inside(c, at_best, u)) return FacetAnswer::Inside;
+  // Level 2, the yaw reserve: s_yaw up to min(1, R / |d_yaw|) with thrust free.
+  float s_yaw_lo = 0.0f;
+  if (config.yaw_reserve > 0.0f && yaw_size > 0.0f) {
+    const FacetRay r{{ar, ap, 0.0f, 0.0f}, {0.0f, 0.0f, dy, 0.0f}, yaw_size, 0.0f, 0.0f,
+                     t_hi, z.begin[1], z.begin[3]};
+    detail::facet_interval<kRollPitch, kYawOnly, false, true, false>(z, c.lower, c.upper, r, lo,
+                                                                      hi);
+    const float reserve = config.yaw_reserve < yaw_size ? config.yaw_reserve / yaw_size : 1.0f;
+    const float best = detail::clamp_to(hi, 0.0f, 1.0f);
+    s_yaw_lo = best < reserve ? best : reserve;
+  }
+  // Level 3: the thrust nearest d_t, yaw over [s_yaw_lo d_yaw, d_yaw] free.
+  const float y_res = s_yaw_lo * dy;  // the yaw segment [y_res, d_yaw], in order
+  const FacetRay rt{{ar, ap, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, dy < y_res ? dy : y_res,
+                    dy < y_res ? y_res : dy, 0.0f, z.begin[0], z.begin[2]};
+  detail::facet_interval<kRollPitch, kThrustOnly, true, false, true>(z, c.lower, c.upper, rt, lo,
+                                                                     hi);
+  lo = lo > 0.0f ? lo : 0.0f;
+  hi = hi < t_hi ? hi : t_hi;
+  const float t = detail::clamp_to(dt, lo, hi > lo ? hi : lo);
+  const float yaw_best[4] = {ar, ap, dy, t};
+  if (mix_inside(c, yaw_best, u)) return FacetAnswer::Inside;
+  // Level 4: s_yaw as high as the rest allows.
+  float s_yaw = 1.0f;
+  if (yaw_size > 0.0f) {
+    const FacetRay r{{ar, ap, 0.0f, t}, {0.0f, 0.0f, dy, 0.0f}, yaw_size, 0.0f, 0.0f, 0.0f,
+                     z.begin[1], z.begin[2]};
+    constexpr unsigned kPoint = kRollPitch | kThrustOnly;
+    detail::facet_interval<kPoint, kYawOnly, false, false, false>(z, c.lower, c.upper, r, lo, hi);
+    s_yaw = detail::clamp_to(hi, s_yaw_lo, 1.0f);
+  }
+  a[0] = ar, a[1] = ap, a[2] = s_yaw * dy, a[3] = t;
+  return mix_inside(c, a, u) ? FacetAnswer::Inside : FacetAnswer::TieBreak;
+}
+
+// The closed form's output into x (dim N): a* by facet_levels for the limits lo, hi, then
+// the tie-break from P a*. False (x untouched) when the LP must answer: no closed form
+// for this table or order, or the tie-break's budget or rounding stopped it.
+template <int N, int M>
+MIXER_NOINLINE bool facet_mix(const PrioritizedTables<N, M>& p,
+               const MixerConfig& config, const float (&demand)[M], const float (&lo)[N],
+               const float (&hi)[N], int left, float (&x)[N]) {
+  const ZonotopeFacets<N>& z = p.facets;
+  if (!z.ready || !p.right_inverse || !facet_order(config)) return false;
+  int differ = 0;  // limits other than the cached ones (a failed rotor); a 4-wide loop
+  for (int i = 0; i < N; ++i) differ += (lo[i] != z.lo[i]) | (hi[i] != z.hi[i]);
+  const bool cached = differ == 0;
+  constexpr int K = ZonotopeFacets<N>::K;
+  alignas(16) float own_lower[K], own_upper[K];  // for other limits (a failed rotor)
+  FacetCycle<N, M> c{z, z.lower, z.upper, z.t0_lo, z.t0_hi, p.null_space.k == 0, lo, hi};
+  if (!cached) {
+    zonotope_bounds_changed(z, lo, hi, own_lower, own_upper);
+    c.lower = own_lower, c.upper = own_upper;
+    zonotope_t0(z, own_lower, own_upper, c.t0_lo, c.t0_hi);
+  }
+  float a[4], u[N];
+  const FacetAnswer answer = facet_levels(c, config, demand, a, u);
+  if (answer == FacetAnswer::Lp) return false;
+  if (answer == FacetAnswer::TieBreak && p.null_space.k > 0 &&
+      !facet_fiber(z, c.lower, c.upper, a, u, lo, hi, u) &&
+      !tiebreak_one_row(p.null_space, u, lo, hi, u)) {
+    float target[N];
+    for (int i = 0; i < N; ++i) target[i] = u[i];
+    if (least_distance_tiebreak(p.null_space, target, lo, hi, u, left) == 0) return false;
+  }
+  for (int i = 0; i < N; ++i) x[i] = detail::clamp_to(u[i], lo[i], hi[i]);
+  return true;
+}
+
+MIXER_FP_STRICT_END
+}  // namespace mixer
