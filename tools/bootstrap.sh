@@ -14,8 +14,9 @@ command -v clang++ >/dev/null || missing="$missing clang"
 compgen -G "/usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-*.a" >/dev/null \
   || missing="$missing libclang-rt-dev"
 # the Cortex-M4F toolchain and QEMU, for the firmware tests (tests/test_firmware.py)
+# and valgrind, for instruction counts free of the machine's load (bench/bench_instructions.py)
 for package in gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib \
-  qemu-system-arm; do
+  qemu-system-arm valgrind; do
   dpkg -s "$package" >/dev/null 2>&1 || missing="$missing $package"
 done
 if [ -n "$missing" ]; then

@@ -123,9 +123,16 @@ MIXER_INLINE void clip_cycle_scalar(const float (&mix_columns)[M][N],
   start_partials<N>(even, odd);
   // A rolled loop over the motor pairs (the fully unrolled pass took 2.5 KB of flash for
   // about 60 fewer instructions per mix on eight motors), an odd last motor after it.
-  for (int i = 0; i + 1 < N; i += 2) {
+  // Four-axis tables with a multiple of four motors: two pairs a turn (half the loop's
+  // pointer steps, within the flash target).
+  constexpr int kStep = N % 4 == 0 && M <= 4 ? 4 : 2;
+  for (int i = 0; i + kStep - 1 < N; i += kStep) {
     clip_cycle_motor(i, mix_columns, effectiveness_columns, bounds, d, state, result, even);
     clip_cycle_motor(i + 1, mix_columns, effectiveness_columns, bounds, d, state, result, odd);
+    if constexpr (kStep == 4) {
+      clip_cycle_motor(i + 2, mix_columns, effectiveness_columns, bounds, d, state, result, even);
+      clip_cycle_motor(i + 3, mix_columns, effectiveness_columns, bounds, d, state, result, odd);
+    }
   }
   if constexpr (N % 2 == 1) {
     clip_cycle_motor(N - 1, mix_columns, effectiveness_columns, bounds, d, state, result, even);

@@ -18,9 +18,9 @@ namespace mixer {
 inline constexpr float kParallelRay = 1e-6f;  // |n.v| / |v| below: the slab does not bound
 
 // A level's question: x = f + lambda v with yaw free over [yaw_a, yaw_b] (yaw_a <= yaw_b)
-// and thrust over [0, t_hi], the normals [from, to); v has |v| = v_norm. Which components of f and v can
-// be nonzero and which segments are free is the level's shape (facet_interval's template
-// arguments): the loop does only that arithmetic.
+// and thrust over [0, t_hi], the normals [from, to); v has |v| = v_norm. Which components
+// of f and v can be nonzero and which segments are free is the level's shape
+// (facet_interval's template arguments): the loop does only that arithmetic.
 struct FacetRay {
   float f[4];
   float v[4];

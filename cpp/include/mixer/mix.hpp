@@ -8,9 +8,10 @@
 // its check then fails to compile, at the MIXER_ENSURE), and runs the cycle on it
 // (cycle.hpp; on a Cortex-M unrolled, with section 5 in one pass: finish_scalar.hpp)
 // or the register-only clip cycle that equals it bit for bit (clip_cycle_sse2.hpp where
-// SSE2 allows, clip_cycle_scalar.hpp without SIMD). Mixer<N, M> links every algorithm; Mixer<N, M, Algorithm::Clip>
-// only the listed ones (linked.hpp). The free function mix() does the same in one call,
-// rebuilding that data each time. No heap, no exceptions, loops bounded by N and M.
+// SSE2 allows, clip_cycle_scalar.hpp without SIMD). Mixer<N, M> links every algorithm;
+// Mixer<N, M, Algorithm::Clip> only the listed ones (linked.hpp). The free function mix()
+// does the same in one call, rebuilding that data each time. No heap, no exceptions, loops
+// bounded by N and M.
 #pragma once
 
 #include <cstdint>

@@ -132,11 +132,17 @@ MIXER_NOINLINE PrioritizedOutput<N> prioritized_mix(
     const float (&lo)[N], const float (&hi)[N]) {
   PrioritizedOutput<N> out;
   out.flags = 0u;
-  alignas(16) float sum[N] = {};  // P d, axis by axis (loops the compiler makes 4-wide)
-  for (int j = 0; j < M; ++j)
-    for (int i = 0; i < N; ++i) sum[i] += mix_columns[j][i] * demand[j];
+  // P d, axis by axis: loops over a multiple of 4 motors, then the rest, so that the
+  // compiler makes the first 4-wide even at -O2 (the same floats either way)
+  constexpr int N4 = N / 4 * 4;
+  alignas(16) float sum[N] = {};
+  for (int j = 0; j < M; ++j) {
+    for (int i = 0; i < N4; ++i) sum[i] += mix_columns[j][i] * demand[j];
+    for (int i = N4; i < N; ++i) sum[i] += mix_columns[j][i] * demand[j];
+  }
   int outside = 0;
-  for (int i = 0; i < N; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
+  for (int i = 0; i < N4; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
+  for (int i = N4; i < N; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
   for (int i = 0; i < N; ++i) out.x[i] = sum[i] > lo[i] ? (sum[i] < hi[i] ? sum[i] : hi[i]) : lo[i];
   if (outside == 0 || p.rows == 0) return out;
   if (!facet_mix(p, config, demand, lo, hi, kPrioritizedIterationCap, out.x)) {

@@ -55,10 +55,15 @@ template <int N, int M>
 bool mix_inside(const FacetCycle<N, M>& c, const float (&a)[4], float (&u)[N]) {
   const float(&mix)[4][N] = c.z.mix;
   const float a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
-  alignas(16) float v[N];  // a local: no alias with the tables, so the loop is 4-wide
-  for (int i = 0; i < N; ++i) v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
+  constexpr int N4 = N / 4 * 4;  // a local v (no alias with the tables) and loops over a
+  alignas(16) float v[N];        // multiple of 4, then the rest: the first are 4-wide
+  for (int i = 0; i < N4; ++i)
+    v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
+  for (int i = N4; i < N; ++i)
+    v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
   int outside = 0;
-  for (int i = 0; i < N; ++i) outside += !(v[i] >= c.lo[i]) | !(v[i] <= c.hi[i]);
+  for (int i = 0; i < N4; ++i) outside += !(v[i] >= c.lo[i]) | !(v[i] <= c.hi[i]);
+  for (int i = N4; i < N; ++i) outside += !(v[i] >= c.lo[i]) | !(v[i] <= c.hi[i]);
   for (int i = 0; i < N; ++i) u[i] = v[i];
   return outside == 0;
 }

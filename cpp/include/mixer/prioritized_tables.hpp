@@ -85,7 +85,8 @@ void set_prioritized_limits(PrioritizedTables<N, M>& p, const float (&mix_column
   for (int r = 0; r < p.rows; ++r) {
     for (int c = 0; c < p.rows; ++c) {
       float sum = r == c ? -1.0f : 0.0f;
-      for (int i = 0; i < N; ++i) sum += columns[i][p.lp_column[r]] * mix_columns[p.lp_column[c]][i];
+      const int row = p.lp_column[r], column = p.lp_column[c];
+      for (int i = 0; i < N; ++i) sum += columns[i][row] * mix_columns[column][i];
       identity &= sum < kRightInverse && sum > -kRightInverse;
     }
   }

@@ -97,15 +97,16 @@ void add_normal(ZonotopeFacets<N>& z, int from, const float (&a)[4], const float
 }  // namespace detail
 
 // columns: E by column (dim N x M); mix_columns: P by column; axes: the table's (dim M).
-// Into z, in place (its 5 KB would otherwise be a temporary on the stack). ready only for a table with
-// roll, pitch, yaw and thrust (any other axis all zero) whose E has rank 4.
+// Into z, in place (its 5 KB would otherwise be a temporary on the stack). ready only for
+// a table with roll, pitch, yaw and thrust (any other axis all zero) whose E has rank 4.
 template <int N, int M>
 void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_columns)[M][N],
                           const Axis (&axes)[M], ZonotopeFacets<N>& z) {
   constexpr int K = ZonotopeFacets<N>::K;
   for (int k = 0; k < K; ++k) {  // zero in place, the padding normals included
     for (int j = 0; j < 4; ++j) z.n[j][k] = 0.0f;
-    z.lower[k] = z.upper[k] = z.yaw_pos[k] = z.yaw_neg[k] = z.thrust_pos[k] = z.thrust_neg[k] = 0.0f;
+    z.lower[k] = z.upper[k] = 0.0f;
+    z.yaw_pos[k] = z.yaw_neg[k] = z.thrust_pos[k] = z.thrust_neg[k] = 0.0f;
   }
   for (int& b : z.begin) b = 0;
   for (int& c : z.column) c = -1;
