@@ -79,18 +79,26 @@ def test_sse2_cycle_equals_the_portable_cycle(header, tmp_path):
         assert build_and_run(tmp_path, header, INCLUDE, SCALAR, "scalar") == portable
 
 
-def test_a_fault_in_the_fast_path_changes_the_hash(tmp_path):
-    header = generated_header(tmp_path, AIRFRAMES / "octa_x.toml")
+def planted(tmp_path, name, text, fault):
+    """A copy of the headers with `text` (there exactly once) in mixer/<name> replaced by
+    `fault`: its include folder."""
     faulty = tmp_path / "include"
     shutil.copytree(INCLUDE, faulty)
-    sse2 = faulty / "mixer" / "clip_cycle_sse2.hpp"
-    text = sse2.read_text()
-    assert text.count("_mm_min_ps(_mm_max_ps(sum,") == 1
-    sse2.write_text(text.replace("_mm_min_ps(_mm_max_ps(sum,", "_mm_max_ps(_mm_max_ps(sum,"))
+    path = faulty / "mixer" / name
+    source = path.read_text()
+    assert source.count(text) == 1
+    path.write_text(source.replace(text, fault))
+    return faulty
+
+
+def test_a_fault_in_the_fast_path_changes_the_hash(tmp_path):
+    header = generated_header(tmp_path, AIRFRAMES / "octa_x.toml")
+    faulty = planted(tmp_path, "clip_cycle_sse2.hpp", "_mm_min_ps(_mm_max_ps(sum,",
+                     "_mm_max_ps(_mm_max_ps(sum,")  # fmt: skip
     good = build_and_run(tmp_path, header, INCLUDE, [], "good")
-    planted = build_and_run(tmp_path, header, faulty, [], "planted")
+    bad = build_and_run(tmp_path, header, faulty, [], "planted")
     portable_planted = build_and_run(tmp_path, header, faulty, PORTABLE, "portable_planted")
-    assert planted != good
+    assert bad != good
     assert portable_planted == good  # the portable build never runs the fast path
 
 
@@ -98,14 +106,10 @@ def test_a_fault_in_the_scalar_clip_cycle_changes_the_hash(tmp_path):
     # The Cortex-M clip cycle (clip_cycle_scalar.hpp) is what a build without __SSE2__ runs
     # for clip: a fault planted in it shows in that build's hash and in no other.
     header = generated_header(tmp_path, AIRFRAMES / "octa_x.toml")
-    faulty = tmp_path / "include"
-    shutil.copytree(INCLUDE, faulty)
-    scalar = faulty / "mixer" / "clip_cycle_scalar.hpp"
-    text = scalar.read_text()
-    clamp = "clamp_value(sum, bounds[i][0], bounds[i][1])"
-    assert text.count(clamp) == 1
-    scalar.write_text(text.replace(clamp, "clamp_value(sum, bounds[i][0], bounds[i][0])"))
+    faulty = planted(tmp_path, "clip_cycle_scalar.hpp",
+                     "clamp_value(sum, bounds[i][0], bounds[i][1])",
+                     "clamp_value(sum, bounds[i][0], bounds[i][0])")  # fmt: skip
     good = build_and_run(tmp_path, header, INCLUDE, SCALAR, "scalar_good")
-    planted = build_and_run(tmp_path, header, faulty, SCALAR, "scalar_planted")
-    assert planted != good
+    bad = build_and_run(tmp_path, header, faulty, SCALAR, "scalar_planted")
+    assert bad != good
     assert build_and_run(tmp_path, header, faulty, [], "sse2_planted") == good

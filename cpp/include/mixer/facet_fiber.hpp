@@ -9,6 +9,7 @@
 
 #include "mixer/facet_ray.hpp"
 #include "mixer/fp_strict.hpp"
+#include "mixer/small_solve.hpp"
 #include "mixer/zonotope.hpp"
 
 MIXER_FP_STRICT_BEGIN
@@ -21,33 +22,6 @@ inline constexpr float kFiberResidual = 1e-5f;  // |E u - a*| allowed, and u pas
 inline constexpr int kMaxTouched = 8;            // touched slabs read (more: a vertex; the QP)
 
 namespace detail {
-
-// Solves the r x r system m x = b (r <= 3) by elimination with partial pivoting.
-inline bool solve_small(float (&m)[3][3], float (&b)[3], int r, float (&x)[3]) {
-  for (int c = 0; c < r; ++c) {
-    int p = c;
-    for (int i = c + 1; i < r; ++i) p = (m[i][c] < 0.0f ? -m[i][c] : m[i][c]) >
-                                                (m[p][c] < 0.0f ? -m[p][c] : m[p][c]) ? i : p;
-    if (!(m[p][c] > 1e-6f || m[p][c] < -1e-6f)) return false;  // dependent motors
-    for (int j = 0; j < 3; ++j) {
-      const float t = m[c][j];
-      m[c][j] = m[p][j], m[p][j] = t;
-    }
-    const float t = b[c];
-    b[c] = b[p], b[p] = t;
-    for (int i = c + 1; i < r; ++i) {
-      const float f = m[i][c] / m[c][c];
-      for (int j = c; j < r; ++j) m[i][j] -= f * m[c][j];
-      b[i] -= f * b[c];
-    }
-  }
-  for (int c = r - 1; c >= 0; --c) {
-    float sum = b[c];
-    for (int j = c + 1; j < r; ++j) sum -= m[c][j] * x[j];
-    x[c] = sum / m[c][c];
-  }
-  return true;
-}
 
 // The slabs of E alone that a touches (at most kMaxTouched, else -1): slab[t], and top[t]
 // when at the upper bound. A flat slab (lower = upper: the padding, or a failed face)

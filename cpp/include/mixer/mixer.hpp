@@ -38,6 +38,7 @@
 #include "mixer/sanitize.hpp"
 #include "mixer/simplex_refactor.hpp"
 #include "mixer/simplex_start.hpp"
+#include "mixer/small_solve.hpp"
 #include "mixer/square_root.hpp"
 #include "mixer/state.hpp"
 #include "mixer/tables.hpp"

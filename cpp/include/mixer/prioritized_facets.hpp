@@ -7,6 +7,7 @@
 // P a* achieves a*, and it is the point of that fiber nearest P a*).
 #pragma once
 
+#include "mixer/clip.hpp"
 #include "mixer/config.hpp"
 #include "mixer/facet_fiber.hpp"
 #include "mixer/facet_ray.hpp"
@@ -20,12 +21,6 @@
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
-
-namespace detail {
-
-MIXER_INLINE float clamp_to(float v, float lo, float hi) { return v > lo ? (v < hi ? v : hi) : lo; }
-
-}  // namespace detail
 
 // True when the default level order holds for `config` (attitude before thrust before yaw;
 // force has no demand in a flat table).
@@ -98,10 +93,10 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
     const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size,
                      dy < 0.0f ? dy : 0.0f, dy < 0.0f ? 0.0f : dy, t_hi, z.begin[0], z.begin[4]};
     detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, lo, hi);
-    s_att = detail::clamp_to(hi, 0.0f, 1.0f);
+    s_att = clamp_value(hi, 0.0f, 1.0f);
   }
   const float ar = s_att * dr, ap = s_att * dp;
-  const float at_best[4] = {ar, ap, dy, detail::clamp_to(dt, 0.0f, t_hi)};
+  const float at_best[4] = {ar, ap, dy, clamp_value(dt, 0.0f, t_hi)};
   if (mix_inside(c, at_best, u)) return FacetAnswer::Inside;
   // Level 2, the yaw reserve: s_yaw up to min(1, R / |d_yaw|) with thrust free.
   float s_yaw_lo = 0.0f;
@@ -111,7 +106,7 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
     detail::facet_interval<kRollPitch, kYawOnly, false, true, false>(z, c.lower, c.upper, r, lo,
                                                                       hi);
     const float reserve = config.yaw_reserve < yaw_size ? config.yaw_reserve / yaw_size : 1.0f;
-    const float best = detail::clamp_to(hi, 0.0f, 1.0f);
+    const float best = clamp_value(hi, 0.0f, 1.0f);
     s_yaw_lo = best < reserve ? best : reserve;
   }
   // Level 3: the thrust nearest d_t, yaw over [s_yaw_lo d_yaw, d_yaw] free.
@@ -122,7 +117,7 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
                                                                      hi);
   lo = lo > 0.0f ? lo : 0.0f;
   hi = hi < t_hi ? hi : t_hi;
-  const float t = detail::clamp_to(dt, lo, hi > lo ? hi : lo);
+  const float t = clamp_value(dt, lo, hi > lo ? hi : lo);
   const float yaw_best[4] = {ar, ap, dy, t};
   if (mix_inside(c, yaw_best, u)) return FacetAnswer::Inside;
   // Level 4: s_yaw as high as the rest allows.
@@ -132,7 +127,7 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
                      z.begin[1], z.begin[2]};
     constexpr unsigned kPoint = kRollPitch | kThrustOnly;
     detail::facet_interval<kPoint, kYawOnly, false, false, false>(z, c.lower, c.upper, r, lo, hi);
-    s_yaw = detail::clamp_to(hi, s_yaw_lo, 1.0f);
+    s_yaw = clamp_value(hi, s_yaw_lo, 1.0f);
   }
   a[0] = ar, a[1] = ap, a[2] = s_yaw * dy, a[3] = t;
   return mix_inside(c, a, u) ? FacetAnswer::Inside : FacetAnswer::TieBreak;
@@ -168,7 +163,7 @@ MIXER_NOINLINE bool facet_mix(const PrioritizedTables<N, M>& p,
     for (int i = 0; i < N; ++i) target[i] = u[i];
     if (least_distance_tiebreak(p.null_space, target, lo, hi, u, left) == 0) return false;
   }
-  for (int i = 0; i < N; ++i) x[i] = detail::clamp_to(u[i], lo[i], hi[i]);
+  for (int i = 0; i < N; ++i) x[i] = clamp_value(u[i], lo[i], hi[i]);
   return true;
 }
 

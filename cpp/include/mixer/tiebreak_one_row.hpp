@@ -11,33 +11,13 @@
 #include "mixer/fp_strict.hpp"
 #include "mixer/least_distance.hpp"
 #include "mixer/null_space.hpp"
+#include "mixer/small_solve.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
 inline constexpr int kGuessRows = 4;
 inline constexpr int kGuessRounds = 3;  // guesses: the violated rows, then those still violated
-
-namespace detail {
-
-// Solves the r x r symmetric positive definite m x = b (r <= kGuessRows) in place.
-inline bool solve_gram(float (&m)[kGuessRows][kGuessRows], float (&b)[kGuessRows], int r) {
-  for (int c = 0; c < r; ++c) {
-    if (!(m[c][c] > 1e-6f)) return false;  // dependent rows
-    for (int i = c + 1; i < r; ++i) {
-      const float f = m[i][c] / m[c][c];
-      for (int j = c; j < r; ++j) m[i][j] -= f * m[c][j];
-      b[i] -= f * b[c];
-    }
-  }
-  for (int c = r - 1; c >= 0; --c) {
-    for (int j = c + 1; j < r; ++j) b[c] -= m[c][j] * b[j];
-    b[c] /= m[c][c];
-  }
-  return true;
-}
-
-}  // namespace detail
 
 // p: P a* (dim N), in the fiber; lo, hi: the limits. u: the answer when true (else
 // untouched; u may be p).
@@ -58,12 +38,12 @@ bool tiebreak_one_row(const NullSpace<N>& space, const float (&p)[N], const floa
       rows[r] = i, bound[r++] = below ? lo[i] : hi[i];
     }
     if (r == before) break;  // x meets every limit
-    float m[kGuessRows][kGuessRows], beta[kGuessRows];
+    float m[kGuessRows][kGuessRows], rhs[kGuessRows], beta[kGuessRows];
     for (int a = 0; a < r; ++a) {
       for (int b = 0; b < r; ++b) m[a][b] = space.projector[rows[a]][rows[b]];
-      beta[a] = bound[a] - p[rows[a]];
+      rhs[a] = bound[a] - p[rows[a]];
     }
-    if (!detail::solve_gram(m, beta, r)) return false;
+    if (!detail::solve_small(m, rhs, r, beta)) return false;
     for (int i = 0; i < N; ++i) x[i] = p[i];
     for (int a = 0; a < r; ++a) {
       const bool upper = bound[a] == hi[rows[a]] && bound[a] != lo[rows[a]];
