@@ -229,3 +229,63 @@ def test_a_result_block_is_reused_only_once_nothing_refers_to_it() -> None:
     assert reused.outputs.ctypes.data == pointer
     assert np.array_equal(reused.outputs, expected["first"])
     assert np.array_equal(held.outputs, expected["first"]) and np.array_equal(view, limits)
+
+
+# Set on a Mixer before its final config: a stale engine (a config set that did not reach it,
+# or one that left state behind, e.g. the prioritized tables) would show in the results.
+HISTORY = {"algorithm": "prioritized", "airmode": 1, "idle": 0.1, "slew_rate": 1.0,
+           "thrust_model_factor": 0.5, "yaw_headroom": 0.5, "budget": 0.2, "yaw_reserve": 0.3,
+           "order": ["yaw", "force", "thrust", "attitude"]}  # fmt: skip
+
+
+@pytest.mark.parametrize("axes", [[*AXES6[:3], "thrust"], AXES6, ["roll", "pitch", "thrust"]])
+@pytest.mark.parametrize(
+    "config",
+    [{"algorithm": "clip", "slew_rate": 0.0}, {"algorithm": "px4", "airmode": 2, "idle": 0.05},
+     {"algorithm": "px4-ca", "thrust_model_factor": 0.3},
+     {"algorithm": "prioritized", "order": ["thrust", "attitude", "yaw", "force"]}],
+    ids=lambda c: c["algorithm"],
+)  # fmt: skip
+def test_the_mixer_is_built_once_and_every_config_set_reaches_it(
+    axes: list[str], config: dict[str, object]
+) -> None:
+    # The binding builds its Mixer<N, M> in the constructor (mixer_engine.hpp) and applies
+    # config sets to it; cycles, masks and resets build none. Whatever the config history,
+    # the results equal, bit for bit, those of a Mixer<N, M> built for the final config (the
+    # rebuild a set makes while a FailoverMixer shares the engine), with the state carried
+    # from mix_one calls into a mix_batch as within one batch.
+    rng = np.random.default_rng(len(axes))
+    n, m = 8, len(axes)
+    mix = rng.uniform(-1, 1, (n, m))
+    mix[:, -1] = rng.uniform(0.5, 1.0, n)
+    commands = np.column_stack([rng.uniform(-0.6, 0.6, (40, m - 1)), rng.uniform(0.1, 0.9, 40)])
+
+    def make(*settings: dict[str, object]) -> _core.Mixer:
+        mixer = _core.Mixer(axes, mix, np.linalg.pinv(mix), np.zeros(n), np.ones(n))
+        for values in settings:
+            for name, value in values.items():
+                setattr(mixer, name, value)
+        return mixer
+
+    defaults = make()
+    final = {name: getattr(defaults, name) for name in HISTORY} | {"slew_rate": 20.0} | config
+    before = _core.Mixer._builds()
+    mixer, reference, history = make(HISTORY, final), make(final), make(HISTORY)
+    assert _core.Mixer._builds() == before + 3  # the constructors; the sets build none
+    shared = _core.FailoverMixer(reference, [reference] * n)
+    reference.idle = reference.idle  # shared with `shared`: a Mixer<N, M> built for `final`
+    assert _core.Mixer._builds() == before + 4
+    del shared
+    for mask in (0, 1 << 2):
+        for x in (mixer, reference, history):
+            x.reset()
+            x.set_stopped(mask)
+        rows = [mixer.mix_one(c, 0.01) for c in commands[:10]]
+        got = {name: np.vstack([getattr(r, name) for r in rows]) for name in rows[0]._fields}
+        rest = mixer.mix_batch(commands[10:], 0.01)._asdict()
+        want = reference.mix_batch(commands, 0.01)._asdict()
+        for name, value in got.items():
+            both = np.concatenate([value.reshape(10, -1), rest[name].reshape(30, -1)])
+            assert np.array_equal(both, want[name].reshape(40, -1)), (mask, name)
+        assert not np.array_equal(history.mix_batch(commands, 0.01).outputs, want["outputs"])
+    assert _core.Mixer._builds() == before + 4

@@ -77,3 +77,30 @@ def test_guards_reject_offending_code(define: str, diagnostic: str, tmp_path: Pa
     result = compile_cxx(f"-D{define}", "-fsyntax-only", POISON_TU)
     assert result.returncode != 0
     assert diagnostic in result.stderr
+
+
+@pytest.mark.parametrize("level", ["-O1", "-O3", "-Os"])
+def test_every_algorithm_builds_with_werror_at_other_levels(level: str, tmp_path: Path) -> None:
+    """-O2 is what the tests run; a firmware or host build may use another level, whose
+    warnings differ (GCC 12 -O3 once saw the LP's phase-1 loop run past its arrays)."""
+    source = tmp_path / "levels.cpp"
+    source.write_text(
+        '#include "mixer/mixer.hpp"\n'
+        "template <int N, int M>\n"
+        "float mix_once(const mixer::MixerTables<N, M>& tables, mixer::Algorithm algorithm) {\n"
+        "  mixer::MixerConfig config;\n"
+        "  config.algorithm = algorithm;\n"
+        "  mixer::Mixer<N, M> mixer(tables, config);\n"
+        "  mixer::MixerState<N> state{};\n"
+        "  mixer::MixResult<N, M> result;\n"
+        "  float command[M] = {};\n"
+        "  mixer.mix(state, command, 0.004f, result);\n"
+        "  return result.outputs[0];\n"
+        "}\n"
+        "template float mix_once(const mixer::MixerTables<5, 4>&, mixer::Algorithm);\n"
+        "template float mix_once(const mixer::MixerTables<8, 4>&, mixer::Algorithm);\n"
+        "template float mix_once(const mixer::MixerTables<6, 6>&, mixer::Algorithm);\n"
+        "template float mix_once(const mixer::MixerTables<13, 6>&, mixer::Algorithm);\n"
+    )
+    result = compile_cxx(level, "-c", source, "-o", tmp_path / "levels.o")
+    assert result.returncode == 0, result.stderr

@@ -87,10 +87,9 @@ def test_cpp_equals_the_reference_on_random_saturating_demands(name):
             rows += got.flags.size
     error = np.concatenate(errors)
     assert flags_equal == rows
-    # float32 against float64: at most a few rows in ten thousand sit where a level's value
-    # moves by 1e4 times an earlier one's rounding (docs/prioritized.md section 3)
-    assert np.mean(error <= 1e-5) >= 0.998, np.sort(error)[-5:]
-    assert error.max() <= 1e-3
+    # every row: the LP's last basis refined from A and its tie-break re-solved on its
+    # active set (docs/prioritized.md section 3, "Conditioning")
+    assert error.max() <= 1e-5, np.sort(error)[-5:]
 
 
 def test_y6_keeps_the_yaw_its_coaxial_pairs_allow():

@@ -87,19 +87,19 @@ def test_cpp_equals_the_reference(
     assert differ.mean() < 1e-3
 
 
-# 13 rotors: known float32 misses of the tie-break (docs/prioritized.md section 3, "Known
-# misses"): the levels equal the reference's, but where the set of optimal outputs is a
-# sliver thinner than float32 resolves (13x4 row 96: an LP pins motor 0 at 0.23147 while the
-# C++ direction leaves the bounds by 1.4e-7) the least-squares point differs by up to 0.34.
-KNOWN_TIE_BREAK_MISSES = {13}
+# 13 rotors, 4 axes: a known float32 miss of the tie-break (docs/prioritized.md section 3,
+# "Known misses"): the levels equal the reference's, but where the set of optimal outputs is
+# a sliver thinner than float32 resolves (row 96: the reference's face holds motor 0 at
+# 0.23147; a direction the float32 null space holds null to 1e-7 moves it 0.34).
+KNOWN_TIE_BREAK_MISSES = {(13, 4)}
 
 
 def test_prioritized_equals_the_reference(tables: MixerTables, request: pytest.FixtureRequest,
                                           ) -> None:  # fmt: skip
-    if tables.mix.shape[0] in KNOWN_TIE_BREAK_MISSES:
+    if tables.mix.shape in KNOWN_TIE_BREAK_MISSES:
         request.applymarker(pytest.mark.xfail(strict=True, reason=(
-            "float32 tie-break on a near-degenerate optimal face: 13x4 one row off by 0.34, "
-            "13x6 rows off by 1.4e-3 (the levels agree)")))
+            "float32 tie-break on a near-degenerate optimal face: 13x4 one row off by 0.34 "
+            "(the levels agree)")))
     c = commands(tables, 300, seed=tables.mix.shape[0])
     got = mix_commands(tables, c, MixerSettings("prioritized", budget=0.5, yaw_reserve=0.2))
     ref = reference_mix(as_float32(tables), c, algorithm="prioritized", budget=0.5,
@@ -107,8 +107,9 @@ def test_prioritized_equals_the_reference(tables: MixerTables, request: pytest.F
     error = np.maximum(np.abs(got.outputs - ref.outputs).max(axis=1),
                        np.abs(got.achieved - ref.achieved).max(axis=1))  # fmt: skip
     np.testing.assert_array_equal(got.flags, ref.flags)
-    # as tests/test_cpp_mixer_prioritized.py: float32 against float64 LP levels
-    assert np.mean(error <= 1e-5) >= 0.99 and error.max() <= 1e-3, np.sort(error)[-5:]
+    # float32 against float64 LP levels: on 13 to 16 rotors a basis reaches condition 1e4
+    # (worst 1.4e-5, 13x6 row 161: a later level moves 260 times a fixed one's rounding)
+    assert np.mean(error <= 1e-5) >= 0.99 and error.max() <= 1e-4, np.sort(error)[-5:]
 
 
 @pytest.mark.parametrize(("m", "width"), [(1, 4), (2, 4), (3, 4), (4, 4), (5, 6), (6, 6)])

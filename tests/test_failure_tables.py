@@ -193,6 +193,46 @@ def test_the_binding_switches_in_the_cycle_the_stopped_mask_is_set(algorithm):
         _core.FailoverMixer(cpp_mixer(tables), [cpp_mixer(quad)] * 8)
 
 
+@pytest.mark.parametrize("algorithm", ["px4", "prioritized"])
+def test_the_binding_builds_its_mixers_once_and_carries_the_state(algorithm):
+    """The FailoverMixer<N, M> is built by the constructor alone (bind_failover.cpp): cycles,
+    masks and resets build none, and two objects, one built while another of a different N
+    is in use, give the same floats; with a slew rate the state carries across cycles as in
+    a plain Mixer on the table the mask selects."""
+    airframe = load_airframe(AIRFRAMES / "fx6.toml")
+    tables = mixer_tables(airframe)
+    failures = failure_tables(airframe, tables)
+    quad_airframe = load_airframe(AIRFRAMES / "quad_x.toml")
+    quad = mixer_tables(quad_airframe)
+    settings = MixerSettings(algorithm=algorithm, slew_rate=4.0)
+    rng = np.random.default_rng(5)
+    commands = np.column_stack([rng.uniform(-0.5, 0.5, (30, 3)), rng.uniform(0.2, 0.8, 30)])
+    before = _core.FailoverMixer._builds()
+    first = failover_mixer(tables, failures, settings)
+    other = failover_mixer(quad, failure_tables(quad_airframe, quad), settings)
+    assert _core.FailoverMixer._builds() == before + 2
+    for stopped in ([], [2]):
+        mask = [i in stopped for i in range(6)]
+        first.reset()
+        first.set_stopped(mask)
+        got = []
+        for command in commands:
+            other.mix_one(command, 0.01)  # another N used between the cycles
+            got.append(first.mix_one(command, 0.01))
+        second = failover_mixer(tables, failures, settings)
+        second.set_stopped(mask)
+        again = [second.mix_one(c, 0.01) for c in commands]
+        table = failures[2] if stopped else tables
+        want = mix_commands(table, commands, settings, dt=0.01, stopped=stopped)
+        for k, (a, b) in enumerate(zip(got, again, strict=True)):
+            assert np.array_equal(a.outputs, b.outputs) and a.flags == b.flags, k
+            assert np.array_equal(a.outputs, want.outputs[k]), k
+            assert np.array_equal(a.unallocated, want.unallocated[k]), k
+        free = mix_commands(table, commands, replace(settings, slew_rate=0.0), 0.01, stopped)
+        assert not np.array_equal(want.outputs, free.outputs)  # the slew, so the state, counts
+    assert _core.FailoverMixer._builds() == before + 4  # the two `second`s only
+
+
 @pytest.mark.parametrize("algorithm", ["px4", "clip"])
 def test_fx6_motor_stop_with_failure_tables_does_better_than_without(algorithm):
     """fx6's rotor 0 stops at 1 s (scenario motor_stop): with the healthy table px4 sinks

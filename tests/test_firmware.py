@@ -135,3 +135,23 @@ def test_a_one_algorithm_image_links_it_alone_with_its_mixers_in_flash(tmp_path)
     assert "Px4Column" not in symbols_of["Clip"] and "Px4Column" in symbols_of["Px4"]
     assert "desaturate" not in symbols_of["Clip"]
     assert all("prioritized_mix" not in nm for nm in symbols_of.values())
+
+
+def test_the_clip_image_runs_the_m4_clip_cycle(tmp_path):
+    # Planted fault: MIXER_PORTABLE_ONLY compiles the Cortex-M4F clip cycle out
+    # (clip_cycle_m4.hpp), so the same image takes the portable one. Both must give the host's
+    # hash, and the portable one must execute more instructions (QEMU icount: exact): were the
+    # Thumb-2 cycle not what runs, the two counts would be the same.
+    host = run_host(tmp_path, "octa_x")
+    counts = {}
+    for optimize in ("-O2", "-O2;-DMIXER_PORTABLE_ONLY"):
+        elf = build_target(tmp_path, "octa_x", optimize, "Clip")
+        done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=True,
+                              timeout=120)  # fmt: skip
+        out = done.stdout + done.stderr
+        found = dict(re.findall(r"^(\w+) ([0-9a-f]{16})$", out, flags=re.MULTILINE))
+        assert found == {"clip": host["clip"]}
+        mean = re.search(r"^clip instructions (\d+) \d+$", out, flags=re.MULTILINE)
+        assert mean is not None, out
+        counts[optimize] = int(mean.group(1))
+    assert counts["-O2"] < counts["-O2;-DMIXER_PORTABLE_ONLY"], counts

@@ -243,6 +243,24 @@ SIM_DEMANDS = [
 POSED = {"s_att": 1e-6, "s_yaw": 1e-6, "s_force": 1e-3}
 
 
+def certified_better(
+    tables: MixerTables, rotor: int, result: ReferenceResult, s_ref: np.ndarray, optimum: Optimum
+) -> np.ndarray:
+    """Rows where the reference's s_att beats the oracle's by more than LEVEL_TOL with an
+    output that proves it attainable: inside the limits to 1e-12, every group's direction
+    kept to 1e-15, thrust within max(T_hi, T_0). At most 1 % of the posed rows."""
+    limits = table(tables, (rotor,))
+    u = result.outputs
+    inside = np.all((u >= limits.lo - 1e-12) & (u <= limits.hi + 1e-12), axis=1)
+    achieved = u @ tables.effectiveness.T
+    levels = levels_of(tables.axes, result.demand, achieved)
+    thrust = achieved[:, tables.axes.index("thrust")] <= optimum.thrust_limit + 1e-12
+    beaten = (s_ref > optimum.s_att + LEVEL_TOL) & inside & thrust & (levels.turn <= 1e-15)
+    posed = np.linalg.norm(result.demand[:, :2], axis=1) >= POSED["s_att"]
+    assert np.sum(beaten & posed) <= 0.01 * posed.sum(), np.flatnonzero(beaten & posed)
+    return beaten
+
+
 def assert_sim_levels_equal(rotor: int, demands: np.ndarray, context: str) -> None:
     tables = tables_of("nfx6")
     stopped = np.arange(6) == rotor
@@ -251,8 +269,14 @@ def assert_sim_levels_equal(rotor: int, demands: np.ndarray, context: str) -> No
     got = levels_of(tables.axes, result.demand, result.achieved)
     np.testing.assert_allclose(got.thrust_error, optimum.thrust_error, atol=LEVEL_TOL,
                                err_msg=f"thrust, {context}")  # fmt: skip
+    # Level 1 where HiGHS stops short: a reference output inside the limits that keeps every
+    # direction and beats the oracle's s_att is a certificate that the oracle is not optimal
+    # (rotor 2, cycles 794-796 of the run: |d_att| 1.4e-6, s_att 0.02208 against 0.02179,
+    # the scale's reduced cost |d_att| times smaller than HiGHS's 1e-10 dual tolerance).
+    beaten = certified_better(tables, rotor, result, got.s_att, optimum)
     for level, axes in (("s_att", [0, 1]), ("s_yaw", [2]), ("s_force", [3, 4])):
         posed = np.linalg.norm(result.demand[:, axes], axis=1) >= POSED[level]
+        posed &= ~beaten  # later levels too: the oracle kept its own, lower, level 1
         np.testing.assert_allclose(getattr(got, level)[posed], getattr(optimum, level)[posed],
                                    atol=LEVEL_TOL, err_msg=f"{level}, {context}")  # fmt: skip
 

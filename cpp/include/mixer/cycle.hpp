@@ -12,6 +12,7 @@
 #include "mixer/config.hpp"
 #include "mixer/ensure.hpp"
 #include "mixer/feedback.hpp"
+#include "mixer/cycle_m4.hpp"
 #include "mixer/finish_scalar.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/linked.hpp"
@@ -42,14 +43,7 @@ constexpr bool runs(const MixerConfig& config, Algorithm a) {
 template <int K, int M>
 MIXER_INLINE void px4_outputs(const Px4Column<K> (&columns)[M], const AxisIndex<M>& index,
                               Airmode airmode, const float (&demand)[M], float (&x)[K]) {
-  float by_axis[kMaxAxes] = {};
-  Px4Columns<K> by_axis_columns{};
-  for (int a = 0; a < kMaxAxes; ++a) {
-    const int j = index.column[a];
-    by_axis[a] = j < 0 ? 0.0f : demand[j];
-    by_axis_columns.column[a] = j < 0 ? nullptr : &columns[j];
-  }
-  px4_mix(by_axis_columns, by_axis, airmode, x);
+  px4_mix(columns, index, airmode, demand, x);
 }
 
 // Section 3: the algorithm's outputs x in [lo, hi] (normalized thrust), into y (dim N);
@@ -80,7 +74,9 @@ MIXER_INLINE std::uint32_t algorithm_outputs(const PreparedTables<N, M, P>& p,
     if constexpr (kPadding<N>) {  // with inert padding motors, 4-wide (padding.hpp)
       alignas(16) float x[Padding<N, M>::P];
       px4_outputs(p.padded.px4_columns, p.index, p.config.airmode, demand, x);
+      clamp_to_limits(x, p.padded.limits.lo, p.padded.limits.hi);  // 4-wide: no scalar tail
       for (int i = 0; i < N; ++i) y[i] = x[i];
+      return 0u;
     } else {
       px4_outputs(p.px4_columns, p.index, p.config.airmode, demand, y);
     }
@@ -111,6 +107,12 @@ MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y
                   result);
     return;
   } else {
+#if defined(MIXER_FINISH_M4)
+    if constexpr (kFinishM4<N, M>) {  // a Cortex-M4F: the same in Thumb-2 (finish_m4.hpp)
+      return finish_m4(p.effectiveness_columns, p.clip_bounds, y, thrust, stopped, sanitized,
+                       demand, result);
+    }
+#endif
     finish_scalar(p.effectiveness_columns, p.clip_bounds, y, thrust, sanitized, demand, result);
     for (int i = 0; i < N && any_stopped; ++i) {
       result.motor_limit[i] = stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
@@ -169,7 +171,7 @@ MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>&
     commands_from_thrust(y, p.limits, p.config.thrust_model_factor);
   }
   if (stopped) {
-    stopped_to_zero(y, state.stopped);
+    stopped_to_zero_general<L::only(Algorithm::Clip)>(y, state.stopped);
   }
   if (p.slew_on && state.initialised) {
     const float step = slew_step(p.config.slew_rate, dt);
@@ -189,8 +191,8 @@ MIXER_INLINE void mix_cycle(const PreparedTables<N, M, P>& p, MixerState<N>& sta
                             const float (&command)[M], float dt, MixResult<N, M>& result) {
   alignas(16) float sanitized[M];
   alignas(16) float demand[M];
-  const std::uint32_t flags =
-      p.config_flags | sanitize_command(command, p.index.lower, sanitized, demand);
+  const std::uint32_t flags = p.config_flags | sanitize_general<L::only(Algorithm::Clip)>(
+                                                  command, p.index.lower, sanitized, demand);
   mix_sanitized<L>(p, state, sanitized, demand, flags, dt, result);
 }
 

@@ -46,11 +46,11 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
       mask_bottom |= (na - lower[k + q] <= kTouching) << q;
     }
 #endif
-    for (int q = 0; q < 4; ++q) {
-      const bool t = (mask_top >> q) & 1, b = (mask_bottom >> q) & 1;
-      if (t == b) continue;
+    // one bound touched, not both (a flat slab); lanes in order, lowest first
+    for (int one = mask_top ^ mask_bottom; one != 0; one &= one - 1) {
       if (count == kMaxTouched) return -1;
-      slab[count] = k + q, top[count++] = t;
+      const int q = __builtin_ctz(static_cast<unsigned>(one));
+      slab[count] = k + q, top[count++] = ((mask_top >> q) & 1) != 0;
     }
   }
   return count;
@@ -61,21 +61,27 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
 template <int N>
 bool free_motors(const ZonotopeFacets<N>& z, const int (&free)[4], int r, const float (&rest)[4],
                  float (&x)[4]) {
+  float g[4][4] = {};  // the free motors' generators, gathered
+  for (int p = 0; p < r; ++p)
+    for (int j = 0; j < 4; ++j) g[p][j] = z.g[free[p]][j];
   for (int drop = r == 4 ? 0 : -1; drop < (r == 4 ? 4 : 0); ++drop) {
-    int use[3], n = 0;
+    int use[3] = {}, n = 0;
     for (int p = 0; p < r; ++p)
       if (p != drop) use[n++] = p;
     float m[3][3] = {}, b[3] = {}, y[3] = {};
     for (int p = 0; p < n; ++p) {
-      for (int q = 0; q < n; ++q)
-        for (int j = 0; j < 4; ++j) m[p][q] += z.g[free[use[p]]][j] * z.g[free[use[q]]][j];
-      for (int j = 0; j < 4; ++j) b[p] += z.g[free[use[p]]][j] * rest[j];
+      const float(&gp)[4] = g[use[p]];
+      for (int q = p; q < n; ++q) {  // symmetric: the same products, summed in the same order
+        const float(&gq)[4] = g[use[q]];
+        m[p][q] = m[q][p] = ((gp[0] * gq[0] + gp[1] * gq[1]) + gp[2] * gq[2]) + gp[3] * gq[3];
+      }
+      b[p] = ((gp[0] * rest[0] + gp[1] * rest[1]) + gp[2] * rest[2]) + gp[3] * rest[3];
     }
     if (!solve_small(m, b, n, y)) continue;
     bool met = true;
     for (int j = 0; j < 4; ++j) {
       float e = -rest[j];
-      for (int p = 0; p < n; ++p) e += z.g[free[use[p]]][j] * y[p];
+      for (int p = 0; p < n; ++p) e += g[use[p]][j] * y[p];
       met &= e <= kFiberResidual && e >= -kFiberResidual;
     }
     if (!met) continue;
@@ -133,9 +139,7 @@ bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* up
   for (int t = 0; t < touched; ++t) {
     const int k = slab[t];
     for (int i = 0; i < N; ++i) {
-      float c = z.n[0][k] * z.g[i][0] + z.n[1][k] * z.g[i][1] + z.n[2][k] * z.g[i][2] +
-                z.n[3][k] * z.g[i][3];
-      c = top[t] ? c : -c;
+      const float c = top[t] ? z.term[i][k] : -z.term[i][k];  // 0 below kInSlabFace
       const float size = c < 0.0f ? -c : c;
       if (size <= kInFace || lo[i] == hi[i]) continue;
       if (size < kOffFace) return false;

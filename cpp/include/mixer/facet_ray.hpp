@@ -17,16 +17,15 @@ namespace mixer {
 
 inline constexpr float kParallelRay = 1e-6f;  // |n.v| / |v| below: the slab does not bound
 
-// A level's question: x = f + lambda v with yaw free over [yaw_a, yaw_b] (yaw_a <= yaw_b)
-// and thrust over [0, t_hi], the normals [from, to); v has |v| = v_norm. Which components
-// of f and v can be nonzero and which segments are free is the level's shape
-// (facet_interval's template arguments): the loop does only that arithmetic.
+// A level's question: x = f + lambda v with yaw free over f_yaw + [0, yaw] (or [yaw, 0]
+// when yaw < 0: every level's segment has an end at f's yaw) and thrust over [0, t_hi]; v
+// has |v| = v_norm. Which components of f and v can be nonzero and which segments are free
+// is the level's shape (facet_interval's template arguments): the loop does only that.
 struct FacetRay {
   float f[4];
   float v[4];
   float v_norm;
-  float yaw_a, yaw_b, t_hi;
-  int from, to;
+  float yaw, t_hi;
 };
 
 // Shapes (bit j: component j, roll pitch yaw thrust, may be nonzero).
@@ -54,6 +53,25 @@ MIXER_INLINE __m128 dot4(const __m128 (&n)[4], const float (&w)[4], __m128 sum =
 }
 #endif
 
+// A level's interval of lambda, narrowed class by class (facet_interval), read once.
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+struct LambdaRange {
+  __m128 lo = _mm_set1_ps(-3.0e38f), hi = _mm_set1_ps(3.0e38f);
+  void read(float& low, float& high) const {
+    alignas(16) float lows[4], highs[4];
+    _mm_store_ps(lows, lo);
+    _mm_store_ps(highs, hi);
+    low = lane_max(lane_max(lows[0], lows[1]), lane_max(lows[2], lows[3]));
+    high = lane_min(lane_min(highs[0], highs[1]), lane_min(highs[2], highs[3]));
+  }
+};
+#else
+struct LambdaRange {
+  float lo = -3.0e38f, hi = 3.0e38f;
+  void read(float& low, float& high) const { low = lo, high = hi; }
+};
+#endif
+
 template <unsigned kMask, int j = 0>
 MIXER_INLINE float dot1(const float (&n)[4], const float (&w)[4], float sum = 0.0f) {
   if constexpr (j == 4) {
@@ -66,29 +84,34 @@ MIXER_INLINE float dot1(const float (&n)[4], const float (&w)[4], float sum = 0.
   }
 }
 
-// [lambda_lo, lambda_hi]: the lambdas whose x lies in every slab of the ray's normals
-// (a multiple of 4 of them). Per slab: the bounds widened by the free segments (-n_yaw y
-// over [yaw_a, yaw_b], -n_t t over [0, t_hi]), then lambda n.v in [lower - n.f, upper - n.f].
-// kF, kV: the components of f and v that may be nonzero (kF = 0: f = 0); kLow: lambda_lo
-// wanted (else -3e38: a scale's level reads only how far it may rise).
+// [lambda_lo, lambda_hi] narrowed to the lambdas whose x lies in every slab of normals
+// [from, to) (a multiple of 4 of them, one class of zonotope.hpp). Per slab: the bounds
+// widened by the free segments (-n_yaw y over the yaw one, -n_t t over [0, t_hi]), then
+// lambda n.v in [lower - n.f, upper - n.f]. kF, kV: the components of f and v that may be
+// nonzero (kF = 0: f = 0); kYaw, kThrust: the segments that widen this class (a class
+// orthogonal to e_yaw has n_yaw = 0 exactly: nothing to widen); kLow: lambda_lo wanted
+// (else untouched: a scale's level reads only how far it may rise).
 template <unsigned kF, unsigned kV, bool kYaw, bool kThrust, bool kLow, int N>
-void facet_interval(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                    const FacetRay& r, float& lambda_lo, float& lambda_hi) {
+MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
+                                 const float* upper, const FacetRay& r, int from, int to,
+                                 LambdaRange& range) {
   const float eps = kParallelRay * r.v_norm;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  // max of n_yaw y over the segment: yaw n+ (yaw >= 0) or yaw n-; the min: the other
+  const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;
+  const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
   const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 ya = _mm_set1_ps(r.yaw_a), yb = _mm_set1_ps(r.yaw_b), th = _mm_set1_ps(r.t_hi);
+  const __m128 yaw = _mm_set1_ps(r.yaw), th = _mm_set1_ps(r.t_hi);
   const __m128 eps_hi = _mm_set1_ps(eps), eps_lo = _mm_set1_ps(-eps);
   const __m128 far_lo = _mm_set1_ps(-3.0e38f), far_hi = _mm_set1_ps(3.0e38f);
-  __m128 lam_lo = far_lo, lam_hi = far_hi;
-  for (int k = r.from; k < r.to; k += 4) {
+  __m128 lam_lo = range.lo, lam_hi = range.hi;
+  for (int k = from; k < to; k += 4) {
     const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
                          _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
     __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
-    if constexpr (kYaw) {  // max of n_yaw y over the segment: y_b n+ + y_a n-; min: the other
-      const __m128 pos = _mm_load_ps(&z.yaw_pos[k]), neg = _mm_load_ps(&z.yaw_neg[k]);
-      l = _mm_sub_ps(l, _mm_add_ps(_mm_mul_ps(yb, pos), _mm_mul_ps(ya, neg)));
-      h = _mm_sub_ps(h, _mm_add_ps(_mm_mul_ps(ya, pos), _mm_mul_ps(yb, neg)));
+    if constexpr (kYaw) {
+      l = _mm_sub_ps(l, _mm_mul_ps(yaw, _mm_load_ps(widen_lo + k)));
+      h = _mm_sub_ps(h, _mm_mul_ps(yaw, _mm_load_ps(widen_hi + k)));
     }
     if constexpr (kThrust) {
       l = _mm_sub_ps(l, _mm_mul_ps(th, _mm_load_ps(&z.thrust_pos[k])));
@@ -110,60 +133,60 @@ void facet_interval(const ZonotopeFacets<N>& z, const float* lower, const float*
     lam_hi = _mm_min_ps(_mm_or_ps(_mm_and_ps(bounds, _mm_max_ps(x, y)),
                                   _mm_andnot_ps(bounds, far_hi)), lam_hi);
   }
-  alignas(16) float lows[4], highs[4];
-  _mm_store_ps(lows, lam_lo);
-  _mm_store_ps(highs, lam_hi);
-  lambda_lo = lane_max(lane_max(lows[0], lows[1]), lane_max(lows[2], lows[3]));
-  lambda_hi = lane_min(lane_min(highs[0], highs[1]), lane_min(highs[2], highs[3]));
+  range.lo = lam_lo, range.hi = lam_hi;
 #else
-  float lam_lo = -3.0e38f, lam_hi = 3.0e38f;
-  for (int k = r.from; k < r.to; ++k) {
+  // One slab at a time, so a slab that does not bound is skipped, and of the others only
+  // the bound lambda's end meets is widened: for n.v > 0 the upper one gives lambda_hi (the
+  // lane's max(x, y) above: l <= h), for n.v < 0 the lower one. Equal bit for bit.
+  float lam_lo = range.lo, lam_hi = range.hi;
+  const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as in the loop above
+  const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
+  for (int k = from; k < to; ++k) {
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
-    float l = lower[k], h = upper[k];
-    if constexpr (kYaw) {
-      const float pos = z.yaw_pos[k], neg = z.yaw_neg[k];
-      l = l - (r.yaw_b * pos + r.yaw_a * neg), h = h - (r.yaw_a * pos + r.yaw_b * neg);
-    }
-    if constexpr (kThrust) {
-      l = l - r.t_hi * z.thrust_pos[k], h = h - r.t_hi * z.thrust_neg[k];
-    }
-    if constexpr (kF != 0u) {
-      const float nf = dot1<kF>(n, r.f);
-      l = l - nf, h = h - nf;
-    }
     const float nv = dot1<kV>(n, r.v);
-    const bool bounds = nv > eps || nv < -eps;
-    const float inv = bounds ? 1.0f / nv : 0.0f;
-    const float x = l * inv, y = h * inv;
-    if constexpr (kLow) lam_lo = lane_max(bounds ? lane_min(x, y) : -3.0e38f, lam_lo);
-    lam_hi = lane_min(bounds ? lane_max(x, y) : 3.0e38f, lam_hi);
+    if (!(nv > eps || nv < -eps)) continue;
+    const bool up = nv > 0.0f;
+    float h = up ? upper[k] : lower[k];
+    if constexpr (kYaw) h = h - r.yaw * (up ? widen_hi : widen_lo)[k];
+    if constexpr (kThrust) h = h - r.t_hi * (up ? z.thrust_neg : z.thrust_pos)[k];
+    const float nf = kF != 0u ? dot1<kF>(n, r.f) : 0.0f;
+    if constexpr (kF != 0u) h = h - nf;
+    const float inv = 1.0f / nv;
+    lam_hi = lane_min(h * inv, lam_hi);
+    if constexpr (kLow) {
+      float l = up ? lower[k] : upper[k];
+      if constexpr (kYaw) l = l - r.yaw * (up ? widen_lo : widen_hi)[k];
+      if constexpr (kThrust) l = l - r.t_hi * (up ? z.thrust_pos : z.thrust_neg)[k];
+      if constexpr (kF != 0u) l = l - nf;
+      lam_lo = lane_max(l * inv, lam_lo);
+    }
   }
-  lambda_lo = lam_lo, lambda_hi = lam_hi;
+  range.lo = lam_lo, range.hi = lam_hi;
 #endif
 }
 
-// True when x (roll, pitch, yaw, thrust) lies in every slab of E alone: in Z.
+// True when x (roll, pitch, yaw, thrust) lies in every slab of E alone: in Z. A saturating
+// demand is usually out of several slabs: the first group of 4 that holds one ends it.
 template <int N>
 bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
                  const float (&x)[4]) {
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
-  __m128 out = _mm_setzero_ps();
   for (int k = z.begin[1]; k < z.begin[2]; k += 4) {
     const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
                          _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
     const __m128 nx = dot4<15u>(n, x);
-    out = _mm_or_ps(out, _mm_or_ps(_mm_cmplt_ps(nx, _mm_loadu_ps(lower + k)),
-                                   _mm_cmpgt_ps(nx, _mm_loadu_ps(upper + k))));
+    const __m128 out = _mm_or_ps(_mm_cmplt_ps(nx, _mm_loadu_ps(lower + k)),
+                                 _mm_cmpgt_ps(nx, _mm_loadu_ps(upper + k)));
+    if (_mm_movemask_ps(out) != 0) return false;
   }
-  return _mm_movemask_ps(out) == 0;
+  return true;
 #else
-  bool inside = true;
   for (int k = z.begin[1]; k < z.begin[2]; ++k) {
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
     const float nx = dot1<15u>(n, x);
-    inside &= !(nx < lower[k]) && !(nx > upper[k]);
+    if (nx < lower[k] || nx > upper[k]) return false;
   }
-  return inside;
+  return true;
 #endif
 }
 

@@ -8,7 +8,8 @@
 // its check then fails to compile, at the MIXER_ENSURE), and runs the cycle on it
 // (cycle.hpp; on a Cortex-M unrolled, with section 5 in one pass: finish_scalar.hpp)
 // or the register-only clip cycle that equals it bit for bit (clip_cycle_sse2.hpp where
-// SSE2 allows, clip_cycle_scalar.hpp without SIMD). Mixer<N, M> links every algorithm;
+// SSE2 allows, clip_cycle_scalar.hpp without SIMD, clip_cycle_m4.hpp on a Cortex-M4F for
+// 4 or 8 rotors). Mixer<N, M> links every algorithm;
 // Mixer<N, M, Algorithm::Clip> only the listed ones (linked.hpp). The free function mix()
 // does the same in one call, rebuilding that data each time. No heap, no exceptions, loops
 // bounded by N and M.
@@ -16,6 +17,7 @@
 
 #include <cstdint>
 
+#include "mixer/clip_cycle_m4.hpp"
 #include "mixer/clip_cycle_scalar.hpp"
 #include "mixer/clip_cycle_sse2.hpp"
 #include "mixer/config.hpp"
@@ -84,6 +86,16 @@ class Mixer {
       }
     }
 #elif !defined(MIXER_PORTABLE_ONLY)
+#if defined(MIXER_CLIP_M4)
+    if constexpr (L::has(Algorithm::Clip) && kClipM4<N, M>) {
+      // A Cortex-M4F, four axes, 4 or 8 rotors: the common clip cycle, stopped motors
+      // included, in Thumb-2 (clip_cycle_m4.hpp); any other cycle sanitizes in mix_general.
+      if (prepared_.clip_m4.on && valid_step(dt)) {
+        clip_cycle_m4(prepared_.clip_m4.words, command, state, result);  // result.flags too
+        return;
+      }
+    } else  // (else if constexpr: the other Cortex-M clip cycle below)
+#endif
     if constexpr (L::has(Algorithm::Clip)) {
       // No SIMD (a Cortex-M): the common clip cycle, stopped motors included, in one pass
       // kept in registers (clip_cycle_scalar.hpp); any other goes to mix_rare, given the

@@ -11,6 +11,7 @@
 #include "mixer/axis_index.hpp"
 #include "mixer/linked.hpp"
 #include "mixer/checked_tables.hpp"
+#include "mixer/clip_cycle_m4.hpp"
 #include "mixer/config.hpp"
 #include "mixer/finish_scalar.hpp"
 #include "mixer/ensure.hpp"
@@ -53,6 +54,7 @@ struct PreparedTables {
   Px4Plan px4_plan{};                // their steps for config.airmode (px4_scalar.hpp)
   Px4Window px4_limits{};            // limits.lo, .hi as one bit window (px4_scalar.hpp)
   alignas(16) float clip_bounds[N][kClipBounds] = {};  // lo, hi, at_lo, at_hi: finish_scalar
+  ClipWordsFor<N, M> clip_m4{};  // the Cortex-M4F clip cycle's data (clip_cycle_m4.hpp)
   alignas(16) float output_min[N] = {};
   alignas(16) float output_max[N] = {};
   Axis axes[M] = {};
@@ -125,6 +127,12 @@ constexpr bool prepare_config(const MixerConfig& config,
   // One test per cycle for the register-only clip cycle (Mixer::mix()).
   prepared.plain_clip =
       prepared.config.algorithm == Algorithm::Clip && !prepared.nonlinear && !prepared.slew_on;
+  if constexpr (!std::is_same_v<ClipWordsFor<N, M>, NoClipWords>) {
+    prepared.clip_m4.on = prepare_clip_words(prepared.mix_columns, prepared.effectiveness_columns,
+                                             prepared.limits, prepared.index.lower,
+                                             prepared.config_flags, prepared.clip_m4.words) &&
+                          prepared.plain_clip;
+  }
   const bool control_allocator = prepared.config.algorithm == Algorithm::Px4Ca;
   const float min_entry = control_allocator ? kPx4CaMinEntry : kPx4MinEntry;
   for (int j = 0; j < M && L::kPx4; ++j) {

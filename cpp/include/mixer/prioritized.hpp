@@ -18,10 +18,12 @@
 #include "mixer/least_distance.hpp"
 #include "mixer/prioritized_facets.hpp"
 #include "mixer/prioritized_levels.hpp"
+#include "mixer/prioritized_square.hpp"
 #include "mixer/prioritized_start.hpp"
 #include "mixer/prioritized_tables.hpp"
 #include "mixer/simplex_refactor.hpp"
 #include "mixer/simplex_start.hpp"
+#include "mixer/tiebreak_polish.hpp"
 #include "mixer/types.hpp"
 #include "mixer/vectors.hpp"
 
@@ -113,10 +115,16 @@ MIXER_NOINLINE void lp_prioritized(const float (&mix_columns)[M][N],
     for (int i = 0; i < N; ++i) out.x[i] = u[i];
     return;  // P a* inside the limits: the tie-break's answer
   }
+  simplex_refine(s);  // the last basis' values from A itself (simplex_refactor.hpp)
   for (int i = 0; i < N; ++i) u[i] = s.x[i] > lo[i] ? (s.x[i] < hi[i] ? s.x[i] : hi[i]) : lo[i];
   float target[N];
   mix_of_achieved(mix_columns, effectiveness_columns, u, target);
+  float u0[N];
+  for (int i = 0; i < N; ++i) u0[i] = u[i];
   const int left = least_distance_tiebreak(p.null_space, target, lo, hi, u, s.left);
+  if (left > 0 && p.null_space.k > 0) {
+    polish_tiebreak(effectiveness_columns, p, u0, target, lo, hi, u);
+  }
   for (int i = 0; i < N; ++i) out.x[i] = u[i];
   out.flags = ok && left > 0 ? 0u : kFlagIterationCap;
 }
@@ -145,6 +153,7 @@ MIXER_NOINLINE PrioritizedOutput<N> prioritized_mix(
   for (int i = N4; i < N; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
   for (int i = 0; i < N; ++i) out.x[i] = sum[i] > lo[i] ? (sum[i] < hi[i] ? sum[i] : hi[i]) : lo[i];
   if (outside == 0 || p.rows == 0) return out;
+  if (square_mix(mix_columns, p, config, demand, lo, hi, out.x)) return out;  // E square
   if (!facet_mix(p, config, demand, lo, hi, kPrioritizedIterationCap, out.x)) {
     detail::lp_prioritized(mix_columns, effectiveness_columns, p, config, demand, lo, hi, out);
   }

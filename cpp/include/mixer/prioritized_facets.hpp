@@ -86,13 +86,22 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
     for (int k = 0; k < 4; ++k) a[k] = demand4[k];
     return mix_inside(c, a, u) ? FacetAnswer::Inside : FacetAnswer::TieBreak;
   }
+  const int* b = z.begin;  // the classes: with e_yaw, E alone, with e_thrust, with both
   float lo, hi;
   // Level 1: lambda = s_att, yaw over [0, d_yaw], thrust over [0, T_hi] free.
   float s_att = 1.0f;
   if (att_size > 0.0f) {
-    const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size,
-                     dy < 0.0f ? dy : 0.0f, dy < 0.0f ? 0.0f : dy, t_hi, z.begin[0], z.begin[4]};
-    detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, lo, hi);
+    const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size, dy, t_hi};
+    detail::LambdaRange range;
+    detail::facet_interval<0u, kRollPitch, false, true, false>(z, c.lower, c.upper, r, b[0], b[1],
+                                                               range);
+    detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, b[1], b[2],
+                                                              range);
+    detail::facet_interval<0u, kRollPitch, true, false, false>(z, c.lower, c.upper, r, b[2], b[3],
+                                                               range);
+    detail::facet_interval<0u, kRollPitch, false, false, false>(z, c.lower, c.upper, r, b[3],
+                                                                b[4], range);
+    range.read(lo, hi);
     s_att = clamp_value(hi, 0.0f, 1.0f);
   }
   const float ar = s_att * dr, ap = s_att * dp;
@@ -101,20 +110,27 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   // Level 2, the yaw reserve: s_yaw up to min(1, R / |d_yaw|) with thrust free.
   float s_yaw_lo = 0.0f;
   if (config.yaw_reserve > 0.0f && yaw_size > 0.0f) {
-    const FacetRay r{{ar, ap, 0.0f, 0.0f}, {0.0f, 0.0f, dy, 0.0f}, yaw_size, 0.0f, 0.0f,
-                     t_hi, z.begin[1], z.begin[3]};
-    detail::facet_interval<kRollPitch, kYawOnly, false, true, false>(z, c.lower, c.upper, r, lo,
-                                                                      hi);
+    const FacetRay r{{ar, ap, 0.0f, 0.0f}, {0.0f, 0.0f, dy, 0.0f}, yaw_size, 0.0f, t_hi};
+    detail::LambdaRange range;
+    detail::facet_interval<kRollPitch, kYawOnly, false, true, false>(z, c.lower, c.upper, r, b[1],
+                                                                      b[2], range);
+    detail::facet_interval<kRollPitch, kYawOnly, false, false, false>(z, c.lower, c.upper, r,
+                                                                       b[2], b[3], range);
     const float reserve = config.yaw_reserve < yaw_size ? config.yaw_reserve / yaw_size : 1.0f;
+    range.read(lo, hi);
     const float best = clamp_value(hi, 0.0f, 1.0f);
     s_yaw_lo = best < reserve ? best : reserve;
   }
-  // Level 3: the thrust nearest d_t, yaw over [s_yaw_lo d_yaw, d_yaw] free.
-  const float y_res = s_yaw_lo * dy;  // the yaw segment [y_res, d_yaw], in order
-  const FacetRay rt{{ar, ap, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, dy < y_res ? dy : y_res,
-                    dy < y_res ? y_res : dy, 0.0f, z.begin[0], z.begin[2]};
-  detail::facet_interval<kRollPitch, kThrustOnly, true, false, true>(z, c.lower, c.upper, rt, lo,
-                                                                     hi);
+  // Level 3: the thrust nearest d_t, yaw over [s_yaw_lo d_yaw, d_yaw] free (as f's yaw plus
+  // a segment from it; the class with e_yaw has n_yaw = 0 and reads neither).
+  const float y_res = s_yaw_lo * dy;
+  const FacetRay rt{{ar, ap, y_res, 0.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, dy - y_res, 0.0f};
+  detail::LambdaRange thrust;
+  detail::facet_interval<kRollPitch, kThrustOnly, false, false, true>(z, c.lower, c.upper, rt,
+                                                                      b[0], b[1], thrust);
+  detail::facet_interval<kRollPitch | kYawOnly, kThrustOnly, true, false, true>(
+      z, c.lower, c.upper, rt, b[1], b[2], thrust);
+  thrust.read(lo, hi);
   lo = lo > 0.0f ? lo : 0.0f;
   hi = hi < t_hi ? hi : t_hi;
   const float t = clamp_value(dt, lo, hi > lo ? hi : lo);
@@ -123,10 +139,12 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   // Level 4: s_yaw as high as the rest allows.
   float s_yaw = 1.0f;
   if (yaw_size > 0.0f) {
-    const FacetRay r{{ar, ap, 0.0f, t}, {0.0f, 0.0f, dy, 0.0f}, yaw_size, 0.0f, 0.0f, 0.0f,
-                     z.begin[1], z.begin[2]};
+    const FacetRay r{{ar, ap, 0.0f, t}, {0.0f, 0.0f, dy, 0.0f}, yaw_size, 0.0f, 0.0f};
     constexpr unsigned kPoint = kRollPitch | kThrustOnly;
-    detail::facet_interval<kPoint, kYawOnly, false, false, false>(z, c.lower, c.upper, r, lo, hi);
+    detail::LambdaRange range;
+    detail::facet_interval<kPoint, kYawOnly, false, false, false>(z, c.lower, c.upper, r, b[1],
+                                                                  b[2], range);
+    range.read(lo, hi);
     s_yaw = clamp_value(hi, s_yaw_lo, 1.0f);
   }
   a[0] = ar, a[1] = ap, a[2] = s_yaw * dy, a[3] = t;
@@ -149,9 +167,7 @@ MIXER_NOINLINE bool facet_mix(const PrioritizedTables<N, M>& p,
   alignas(16) float own_lower[K], own_upper[K];  // for other limits (a failed rotor)
   FacetCycle<N, M> c{z, z.lower, z.upper, z.t0_lo, z.t0_hi, p.null_space.k == 0, lo, hi};
   if (!cached) {
-    zonotope_bounds_changed(z, lo, hi, own_lower, own_upper);
-    c.lower = own_lower, c.upper = own_upper;
-    zonotope_t0(z, own_lower, own_upper, c.t0_lo, c.t0_hi);
+    zonotope_cycle_bounds(z, lo, hi, own_lower, own_upper, c.lower, c.upper, c.t0_lo, c.t0_hi);
   }
   float a[4], u[N];
   const FacetAnswer answer = facet_levels(c, config, demand, a, u);

@@ -57,7 +57,7 @@ bool rest_at_best(const RestAtBest<N, M>& r, const Simplex<M, C>& s) {
 
 // Level 3: t as close to d_t as the earlier levels allow, then fixed there.
 template <int R, int C>
-bool thrust_level(Simplex<R, C>& s, int column, float d_t) {
+bool thrust_level(Simplex<R, C>& s, int column, float d_t, bool refine) {
   bool ok = true;
   if (s.x[column] > d_t) {
     s.lb[column] = d_t;
@@ -67,7 +67,7 @@ bool thrust_level(Simplex<R, C>& s, int column, float d_t) {
     ok = simplex_optimize(s, column, -1.0f);
   }
   if (ok) {
-    simplex_refactor(s);
+    simplex_refactor(s, refine);
     s.lb[column] = s.ub[column] = s.x[column];
   }
   return ok;
@@ -78,11 +78,11 @@ bool thrust_level(Simplex<R, C>& s, int column, float d_t) {
 // sigma = s |d_g| in [0, |d_g|] (|d_g| = max_j |d_j|: a column of entries up to 1), so that
 // a small demand keeps pivots well above rounding; r is in the same units.
 template <int R, int C>
-bool scale_level(Simplex<R, C>& s, int column, float top, float r) {
+bool scale_level(Simplex<R, C>& s, int column, float top, float r, bool refine) {
   if (!simplex_optimize(s, column, -1.0f)) {
     return false;
   }
-  simplex_refactor(s);
+  simplex_refactor(s, refine);
   float best = s.x[column];
   best = best < 0.0f ? 0.0f : (best > top ? top : best);
   s.lb[column] = best < r ? best : r;
@@ -96,6 +96,11 @@ bool scale_level(Simplex<R, C>& s, int column, float top, float r) {
 template <int N, int M, int C>
 bool run_levels(Simplex<M, C>& s, const MixerConfig& config, const RestAtBest<N, M>& rest,
                 float d_t, float r, bool& done) {
+  // More motors than rows (a null space: 13 to 16 rotors): bases there reach condition 1e4,
+  // and the working-precision basic values moved later levels' values by up to 5e-4 (the
+  // sizes test); refining them (simplex_refine) costs half the LP's instructions on nfx6,
+  // whose square table's bases measured within 1e-6 of float64 without it.
+  constexpr bool kRefine = N > M;
   const float(&size)[3] = rest.size;
   bool yaw_seen = false;
   done = rest_at_best(rest, s);
@@ -103,14 +108,14 @@ bool run_levels(Simplex<M, C>& s, const MixerConfig& config, const RestAtBest<N,
     const Group g = config.order[k];
     if (g == Group::Thrust) {
       const bool reserve = !yaw_seen && config.yaw_reserve > 0.0f && size[kScaleYaw] > 0.0f;
-      if (reserve && !scale_level(s, N + kScaleYaw, size[kScaleYaw], r)) return false;
-      if (rest.p.thrust >= 0 && !thrust_level(s, N + kThrustOffset, d_t)) return false;
+      if (reserve && !scale_level(s, N + kScaleYaw, size[kScaleYaw], r, kRefine)) return false;
+      if (rest.p.thrust >= 0 && !thrust_level(s, N + kThrustOffset, d_t, kRefine)) return false;
       done = rest_at_best(rest, s);
       continue;
     }
     yaw_seen |= g == Group::Yaw;
     const int j = g == Group::Attitude ? kScaleAttitude : (g == Group::Yaw ? kScaleYaw : kScaleForce);
-    if (size[j] > 0.0f && !scale_level(s, N + j, size[j], size[j])) return false;
+    if (size[j] > 0.0f && !scale_level(s, N + j, size[j], size[j], kRefine)) return false;
     done = size[j] > 0.0f && rest_at_best(rest, s);
   }
   return true;

@@ -108,13 +108,6 @@ constexpr Px4Column<N> make_px4_column(const float (&v)[N], const float (&lo)[N]
   return column;
 }
 
-// The prepared columns (table order) by Axis value; nullptr where the table lacks the axis
-// (a zero column, which adds and desaturates nothing).
-template <int N>
-struct Px4Columns {
-  const Px4Column<N>* column[kMaxAxes];
-};
-
 // PX4's sequence for one airmode as a list of steps on table columns (Px4Step), worked out
 // once per (tables, config) for the scalar path (px4_scalar.hpp): x = sum of d_j col(j) in
 // PX4's order (roll, pitch, x, y, thrust, and yaw in airmode 2), then the desaturations;

@@ -8,6 +8,7 @@
 // (desaturate()). The arithmetic is PX4's, float for float (divisions included).
 #pragma once
 
+#include "mixer/axis_index.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/px4_column.hpp"
 #include "mixer/tables.hpp"
@@ -97,11 +98,22 @@ MIXER_INLINE void desaturate(const Px4Column<N>& column, float (&x)[N]) {
                   kReduceOnly, x);
 }
 
-// x += d col(a), and desaturate(col(a), ...), for an axis the table may lack (nullptr).
-template <int N>
-MIXER_INLINE void add_axis(float (&x)[N], const Px4Column<N>* column, float demand) {
-  if (column != nullptr) {
-    add_scaled(x, column->v, demand);
+// The prepared column of `axis` (columns: table order, dim M), nullptr if the table lacks it
+// (a zero column, which adds and desaturates nothing).
+template <int N, int M>
+MIXER_INLINE const Px4Column<N>* axis_column(const Px4Column<N> (&columns)[M],
+                                             const AxisIndex<M>& index, Axis axis) {
+  const int j = index.column[static_cast<int>(axis)];
+  return j < 0 ? nullptr : &columns[j];
+}
+
+// x += d col(a), and desaturate(col(a), ...), for an axis the table may lack.
+template <int N, int M>
+MIXER_INLINE void add_axis(float (&x)[N], const Px4Column<N> (&columns)[M],
+                           const AxisIndex<M>& index, Axis axis, const float (&demand)[M]) {
+  const int j = index.column[static_cast<int>(axis)];
+  if (j >= 0) {
+    add_scaled(x, columns[j].v, demand[j]);
   }
 }
 
@@ -112,19 +124,20 @@ MIXER_INLINE void desaturate_axis(const Px4Column<N>* column, float (&x)[N]) {
   }
 }
 
-// columns: by Axis value; demand: dim kMaxAxes, by Axis value (0 for absent axes), command
-// units. x: dim N, normalized thrust. The work is done on a local copy, which the compiler
-// knows aliases nothing (so that every loop vectorizes without a runtime check).
-template <int N>
-MIXER_INLINE void px4_mix(const Px4Columns<N>& columns, const float (&demand)[kMaxAxes],
-                          Airmode airmode, float (&out)[N]) {
+// columns, demand: table order (dim M; columns dim N, demand in command units), each axis
+// looked up where it is used. out: dim N, normalized thrust. The work is done on a local
+// copy, which the compiler knows aliases nothing (so that every loop vectorizes without a
+// runtime check).
+template <int N, int M>
+MIXER_INLINE void px4_mix(const Px4Column<N> (&columns)[M], const AxisIndex<M>& index,
+                          Airmode airmode, const float (&demand)[M], float (&out)[N]) {
   static_assert(N >= 1 && N <= kMaxRotors, "rotor count must be in [1, 16]");
-  const Px4Column<N>* const roll = columns.column[static_cast<int>(Axis::Roll)];
-  const Px4Column<N>* const pitch = columns.column[static_cast<int>(Axis::Pitch)];
-  const Px4Column<N>* const yaw = columns.column[static_cast<int>(Axis::Yaw)];
-  const Px4Column<N>* const fx = columns.column[static_cast<int>(Axis::ForceX)];
-  const Px4Column<N>* const fy = columns.column[static_cast<int>(Axis::ForceY)];
-  const Px4Column<N>* const thrust = columns.column[static_cast<int>(Axis::Thrust)];
+  const Px4Column<N>* const roll = axis_column(columns, index, Axis::Roll);
+  const Px4Column<N>* const pitch = axis_column(columns, index, Axis::Pitch);
+  const Px4Column<N>* const yaw = axis_column(columns, index, Axis::Yaw);
+  const Px4Column<N>* const fx = axis_column(columns, index, Axis::ForceX);
+  const Px4Column<N>* const fy = axis_column(columns, index, Axis::ForceY);
+  const Px4Column<N>* const thrust = axis_column(columns, index, Axis::Thrust);
 #if defined(__SSE2__)
   alignas(16) float x[N];
 #else
@@ -133,13 +146,13 @@ MIXER_INLINE void px4_mix(const Px4Columns<N>& columns, const float (&demand)[kM
   for (int i = 0; i < N; ++i) {
     x[i] = 0.0f;
   }
-  add_axis(x, roll, demand[static_cast<int>(Axis::Roll)]);
-  add_axis(x, pitch, demand[static_cast<int>(Axis::Pitch)]);
-  add_axis(x, fx, demand[static_cast<int>(Axis::ForceX)]);
-  add_axis(x, fy, demand[static_cast<int>(Axis::ForceY)]);
-  add_axis(x, thrust, demand[static_cast<int>(Axis::Thrust)]);
+  add_axis(x, columns, index, Axis::Roll, demand);
+  add_axis(x, columns, index, Axis::Pitch, demand);
+  add_axis(x, columns, index, Axis::ForceX, demand);
+  add_axis(x, columns, index, Axis::ForceY, demand);
+  add_axis(x, columns, index, Axis::Thrust, demand);
   if (airmode == Airmode::RollPitchYaw) {
-    add_axis(x, yaw, demand[static_cast<int>(Axis::Yaw)]);
+    add_axis(x, columns, index, Axis::Yaw, demand);
     desaturate_axis<false>(thrust, x);
     desaturate_axis<false>(yaw, x);
   } else {
@@ -153,7 +166,7 @@ MIXER_INLINE void px4_mix(const Px4Columns<N>& columns, const float (&demand)[kM
       desaturate_axis<false>(fy, x);
     }
     // mix_yaw: yaw may use yaw_headroom above hi, then thrust is reduced (never raised).
-    add_axis(x, yaw, demand[static_cast<int>(Axis::Yaw)]);
+    add_axis(x, columns, index, Axis::Yaw, demand);
     if (yaw != nullptr) {
       desaturate<false, true>(*yaw, x);
     }

@@ -1,15 +1,14 @@
 // PX4's sequential desaturation (px4_desaturate.hpp) for a target without SIMD (a Cortex-M):
 // the same floats, with less work and little code. The steps run as a plan worked out once
-// per (tables, config) (Px4Plan, px4_column.hpp): one loop over it and one copy of each loop
-// over the motors (out of line), instead of the airmode's steps inlined one by one. A motor
-// whose x lies inside its limits (Px4Window: one integer compare on the bits of x) adds no
-// term to compute_desaturation_gain, so its divisions and selects are skipped (they would
-// give terms of the signs that min(0, ...) and max(0, ...) ignore), and the final clip
-// leaves it as it is.
+// per (tables, config) (Px4Plan, px4_column.hpp): one loop over it, with x in registers and
+// one copy of each loop over the motors (unrolled), instead of the airmode's steps inlined
+// one by one. A motor whose x lies inside its limits (Px4Window: one integer compare on the
+// bits of x) adds no term to compute_desaturation_gain, so its divisions and selects are
+// skipped (they would give terms of the signs that min(0, ...) and max(0, ...) ignore), and
+// the final clip leaves it as it is.
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 
 #include "mixer/clip.hpp"
 #include "mixer/fp_strict.hpp"
@@ -19,104 +18,123 @@
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
-// Bit i set: motor i outside `window`, dim N (unrolled, branch-free).
-template <int N>
-MIXER_NOINLINE std::uint32_t outside_mask(const float (&x)[N], std::uint32_t base,
-                                          std::uint32_t span) {
-  std::uint32_t outside = 0u;
-  MIXER_UNROLL
-  for (int i = 0; i < N; ++i) {
-    std::uint32_t bits = 0u;
-    std::memcpy(&bits, &x[i], sizeof bits);
-    if (bits - base > span) outside |= 1u << i;
-  }
-  return outside;
+// x outside `window` (Px4Window, one integer compare on its bits).
+MIXER_INLINE bool outside_window(float x, const Px4Window& window) {
+  return __builtin_bit_cast(std::uint32_t, x) - window.base > window.span;
 }
 
-// compute_desaturation_gain (px4_desaturate.hpp) over the motors of `outside` (those outside
-// the column's window, in motor order: min and max are exact, any order gives the same
-// floats); yaw: with mix_yaw's bounds. Past its own limits a motor has both terms positive
-// (x past the bound that raises the gain: only `raise` counts) or both negative (only
-// `lower` counts), so one division is enough; any other motor has raise <= 0 <= lower,
-// ignored either way.
+// Hides i's value from the optimizer, so that the code after it stays one copy (GCC would
+// otherwise copy it once per value i can have, which costs flash for no fewer instructions).
+MIXER_INLINE void hide_value(int& i) {
+#if defined(__GNUC__)
+  __asm__("" : "+r"(i));
+#endif
+}
+
+// A switch value that cannot occur: no range check before the jump table.
+MIXER_INLINE void assume_unreachable() {
+#if defined(__GNUC__)
+  __builtin_unreachable();
+#endif
+}
+
+// compute_desaturation_gain (px4_desaturate.hpp) over the motors outside `window` (min and
+// max are exact: any order gives the same floats); up, down: the column's bounds, or mix_yaw's.
+// Past its own limits a motor has both terms positive (x past the bound that raises the gain:
+// only `raise` counts) or both negative (only `lower` counts), so one division is enough; any
+// other motor has raise <= 0 <= lower, ignored either way. x stays in registers: the motors
+// are tested in line, one after the other, by a switch that resumes after the last motor
+// found, so that one copy of the term serves every motor (a copy per motor: 0.4 KB more).
+#define MIXER_PX4_TEST(k)                                    \
+  case k:                                                    \
+    if (k < N && outside_window(x[k < N ? k : 0], window)) { \
+      hit = k;                                               \
+      xi = x[k < N ? k : 0];                                 \
+      break;                                                 \
+    }                                                        \
+    [[fallthrough]];
 template <int N>
-MIXER_NOINLINE float scalar_gain(const Px4Column<N>& column, bool yaw, std::uint32_t outside,
-                                 const float (&x)[N]) {
-  const float* const up = yaw ? column.up_yaw : column.up;
-  const float* const down = yaw ? column.down_yaw : column.down;
+MIXER_INLINE float scalar_gain(const float* safe, const float* up, const float* down,
+                               const Px4Window& window, const float (&x)[N]) {
+  static_assert(N >= 1 && N <= 16, "the switch below tests up to 16 motors");
   float lowest = 0.0f;
   float highest = 0.0f;
-  while (outside != 0u) {
-    const int i = __builtin_ctz(outside);
-    outside &= outside - 1u;
-    const float raise = (up[i] - x[i]) / column.safe[i];
+  int next = 0;  // the first motor not yet tested
+  for (;;) {
+    int hit = N;
+    float xi = 0.0f;
+    switch (next) {
+      MIXER_PX4_TEST(0) MIXER_PX4_TEST(1) MIXER_PX4_TEST(2) MIXER_PX4_TEST(3)
+      MIXER_PX4_TEST(4) MIXER_PX4_TEST(5) MIXER_PX4_TEST(6) MIXER_PX4_TEST(7)
+      MIXER_PX4_TEST(8) MIXER_PX4_TEST(9) MIXER_PX4_TEST(10) MIXER_PX4_TEST(11)
+      MIXER_PX4_TEST(12) MIXER_PX4_TEST(13) MIXER_PX4_TEST(14) MIXER_PX4_TEST(15)
+      case 16:
+        break;
+      default:
+        assume_unreachable();  // next <= N <= 16
+    }
+    if (hit == N) break;
+    hide_value(hit);
+    next = hit + 1;
+    const float raise = (up[hit] - xi) / safe[hit];
     if (raise > 0.0f) {
       highest = raise > highest ? raise : highest;
     } else {
-      const float lower = (down[i] - x[i]) / column.safe[i];
+      const float lower = (down[hit] - xi) / safe[hit];
       lowest = lower < lowest ? lower : lowest;
     }
   }
   return lowest + highest;
 }
-
-// x += k v, dim N (unrolled).
-template <int N>
-MIXER_NOINLINE void scalar_add(float (&x)[N], const float (&v)[N], float k) {
-  MIXER_UNROLL
-  for (int i = 0; i < N; ++i) {
-    x[i] += k * v[i];
-  }
-}
+#undef MIXER_PX4_TEST
 
 // px4_mix (px4_desaturate.hpp) by its plan, then the final clip to [lo, hi] (limits: that
-// window): columns, demand: table order (dim M); x: dim N.
+// window): columns, demand: table order (dim M); out: dim N. x in registers (every loop over
+// the motors unrolled, each in one copy: the adds and gains of all steps run through them).
+// Out of line: the registers are its own (and px4's code has one name in the image).
 template <int N, int M>
-MIXER_INLINE void px4_mix_scalar(const Px4Column<N> (&columns)[M], const Px4Plan& plan,
-                                 const float (&demand)[M], Px4Window limits,
-                                 const float (&lo)[N], const float (&hi)[N], float (&x)[N]) {
+MIXER_NOINLINE void px4_mix_scalar(const Px4Column<N> (&columns)[M], const Px4Plan& plan,
+                                   const float (&demand)[M], Px4Window limits,
+                                   const float (&lo)[N], const float (&hi)[N],
+                                   float (&out)[N]) {
+  float x[N];
   MIXER_UNROLL
   for (int i = 0; i < N; ++i) {
     x[i] = 0.0f;
   }
-  // The motors outside `window` while x is unchanged: a step that changes nothing leaves
-  // them for the next one (with no motor outside, every gain is 0 until x changes).
-  std::uint32_t outside = 0u;
-  Px4Window window{0xffffffffu, 0u};
-  bool known = false;
   for (int s = 0; s < plan.count; ++s) {
     const Px4Step step = plan.step[s];
     const Px4Column<N>& column = columns[step.column];
-    if (step.kind == Px4StepKind::Add) {
-      scalar_add(x, column.v, demand[step.column]);
-      known = false;
-      continue;
-    }
-    // minimize_saturation: x += k1 v, then x += (k2 = half the remaining gain) v.
     const bool yaw = step.kind == Px4StepKind::DesaturateYaw;
-    const Px4Window& own = yaw ? column.window_yaw : column.window;
-    if (!known || own.base != window.base || own.span != window.span) {
-      window = own;
-      outside = outside_mask(x, window.base, window.span);
-      known = true;
+    const Px4Window& window = yaw ? column.window_yaw : column.window;
+    const float* const up = yaw ? column.up_yaw : column.up;
+    const float* const down = yaw ? column.down_yaw : column.down;
+    // pass 0: x += d v (an Add step); 1, 2: minimize_saturation's x += k1 v, then k2 v.
+    int pass = step.kind == Px4StepKind::Add ? 0 : 1;
+    for (;;) {
+      float k = demand[step.column];
+      if (pass != 0) {
+        k = scalar_gain(column.safe, up, down, window, x);
+        if (pass == 2) {
+          k = 0.5f * k;
+        } else if (k == 0.0f || (step.kind == Px4StepKind::Reduce && k > 0.0f)) {
+          break;
+        }
+      }
+      MIXER_UNROLL
+      for (int i = 0; i < N; ++i) {
+        x[i] += k * column.v[i];
+      }
+      if (pass != 1) break;
+      pass = 2;
     }
-    if (outside == 0u) {
-      continue;  // k1 = 0
-    }
-    const float k1 = scalar_gain(column, yaw, outside, x);
-    if (k1 == 0.0f || (step.kind == Px4StepKind::Reduce && k1 > 0.0f)) {
-      continue;
-    }
-    scalar_add(x, column.v, k1);
-    const float k2 = 0.5f * scalar_gain(column, yaw, outside_mask(x, window.base, window.span), x);
-    scalar_add(x, column.v, k2);
-    known = false;
   }
-  outside = outside_mask(x, limits.base, limits.span);
-  while (outside != 0u) {
-    const int i = __builtin_ctz(outside);
-    outside &= outside - 1u;
-    x[i] = clamp_value(x[i], lo[i], hi[i]);
+  MIXER_UNROLL
+  for (int i = 0; i < N; ++i) {
+    out[i] = x[i];
+  }
+  for (int i = 0; i < N; ++i) {
+    if (outside_window(out[i], limits)) out[i] = clamp_value(out[i], lo[i], hi[i]);
   }
 }
 

@@ -7,17 +7,79 @@
 
 #include "mixer/bounded_simplex.hpp"
 #include "mixer/fp_strict.hpp"
+#include "mixer/small_solve.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
 // A basis whose pivot falls below this (after partial pivoting) is left as it was.
 inline constexpr float kRefactorPivot = 1e-6f;
+inline constexpr float kRefineReach = 1.0f;  // a larger refinement step is not taken
+
+namespace detail {
+
+// a b = hi + lo exactly (Dekker's product: float32 halves of 12 bits, no fused multiply-add).
+inline void exact_product(float a, float b, float& hi, float& lo) {
+  constexpr float kSplit = 4097.0f;  // 2^12 + 1
+  const float ca = kSplit * a, cb = kSplit * b;
+  const float ah = ca - (ca - a), bh = cb - (cb - b);
+  const float al = a - ah, bl = b - bh;
+  hi = a * b;
+  lo = ((ah * bh - hi) + ah * bl + al * bh) + al * bl;
+}
+
+// A sum of products a b kept as hi + lo (Knuth's two-sum over exact_product): accurate
+// where the terms cancel, to the float32 rounding of the sum itself.
+struct ExactSum {
+  float sum = 0.0f;
+  float error = 0.0f;
+  void add(float a, float b) {
+    if (a == 0.0f || b == 0.0f) return;  // an exact 0 (a motor at 0, a zero entry)
+    float p, e;
+    exact_product(a, b, p, e);
+    const float t = sum + p;
+    const float z = t - sum;
+    error += ((sum - (t - z)) + (p - z)) + e;
+    sum = t;
+  }
+  float value() const { return sum + error; }
+};
+
+// Row i of A x as an ExactSum: the residual to its own rounding (dim C).
+template <int R, int C>
+float exact_residual(const Simplex<R, C>& s, int i) {
+  ExactSum sum;
+  for (int j = 0; j < s.cols; ++j) sum.add(s.a[i][j], s.x[j]);
+  return sum.value();
+}
+
+}  // namespace detail
+
+// Iterative refinement of the basic values: B dx = A x with that residual exact to float32
+// (detail::exact_residual), x_B -= dx. A basis of condition c leaves x_B wrong by c times
+// the rounding when solved in working precision alone (13- and 16-rotor rings: c ~ 1e4, a
+// level's value 1e-3 off); with the residual exact the error falls to the rounding of x itself.
+template <int R, int C>
+void simplex_refine(Simplex<R, C>& s) {
+  const int rows = s.rows < R ? s.rows : R;
+  float b[R][R] = {};
+  float r[R] = {};
+  float dx[R] = {};
+  for (int i = 0; i < rows; ++i) {
+    r[i] = detail::exact_residual(s, i);
+    for (int p = 0; p < rows; ++p) b[i][p] = s.a[i][s.basis[p]];
+  }
+  if (!detail::solve_small(b, r, rows, dx)) return;
+  bool small = true;  // a correction, not a new point (and no NaN from an overflowed split)
+  for (int p = 0; p < rows; ++p) small &= dx[p] < kRefineReach && dx[p] > -kRefineReach;
+  for (int p = 0; p < rows && small; ++p) s.x[s.basis[p]] -= dx[p];
+}
 
 // False (tableau unchanged) if the basis is numerically singular; nothing to do without a
-// pivot since the last call (bound flips keep the tableau). For A x = 0.
+// pivot since the last call (bound flips keep the tableau). For A x = 0. refine: x_B then
+// refined once (simplex_refine).
 template <int R, int C>
-bool simplex_refactor(Simplex<R, C>& s) {
+bool simplex_refactor(Simplex<R, C>& s, bool refine = false) {
   if (!s.pivoted) return true;  // nothing gathered since the last one
   s.pivoted = false;
   const int rows = s.rows < R ? s.rows : R;  // (rows <= R always; said for the compiler)
@@ -60,6 +122,7 @@ bool simplex_refactor(Simplex<R, C>& s) {
     s.x[s.basis[p]] = value;
     for (int j = 0; j < s.cols; ++j) s.t[p][j] = row[j];
   }
+  if (refine) simplex_refine(s);
   return true;
 }
 

@@ -76,7 +76,8 @@ SimplexStart simplex_start(Simplex<R, C>& s, int n) {
     }
   }
   bool kept = false;  // an artificial left basic (its row empty): the columns stay
-  for (int j = n; j < s.cols; ++j) {
+  for (int j = 0; j < C; ++j) {  // over all C: GCC -O3 bounds n..s.cols wrongly (-Warray-bounds)
+    if (j < n || j >= s.cols) continue;
     s.x[j] = s.lb[j] = s.ub[j] = 0.0f;
     kept |= s.basic[j];
   }

@@ -21,6 +21,9 @@ namespace mixer {
 inline constexpr int kMaxFacetRotors = 8;
 inline constexpr float kDependentNormal = 1e-5f;  // |n| of unit generators below: dependent
 inline constexpr float kSameNormal = 1e-6f;       // a normal already held (per component)
+// |n.E_i| below: motor i lies in the slab's face, its term exactly 0 (not a rounding residue
+// that would give a face of zero width a width, and a ray along it a step)
+inline constexpr float kInSlabFace = 1e-6f;
 
 // Normals: three motors, two motors and e_yaw, two and e_thrust, one and both; each class
 // padded with zero normals (they bound nothing) to a multiple of 4, for 4-wide loops.
@@ -43,10 +46,18 @@ struct ZonotopeFacets {
   alignas(16) float yaw_neg[K] = {};     // a segment's widening without a min or max per
   alignas(16) float thrust_pos[K] = {};  // slab (facet_ray.hpp)
   alignas(16) float thrust_neg[K] = {};
+  // n_k . E_i (0 below kInSlabFace), by motor: the support function's terms, so a failed
+  // rotor's bounds and the tie-break's held motors need no dot product per cycle
+  alignas(16) float term[N][K] = {};
   float lo[N] = {};       // the limits the bounds are for
   float hi[N] = {};
   float t0_lo = 0.0f;     // the thrusts with roll = pitch = yaw = 0: [t0_lo, t0_hi]
   float t0_hi = 0.0f;
+  // the bounds and T_0's interval with motor i stopped (lo = hi = 0) and the others at lo,
+  // hi: a failed rotor's cycle reads them as they are (2 N K floats: 8 KB for 8 rotors)
+  alignas(16) float stopped_lower[N][K] = {};
+  alignas(16) float stopped_upper[N][K] = {};
+  float t0_stopped[N][2] = {};
   float g[N][4] = {};     // the generators E_i, by the axes above
   alignas(16) float mix[4][N] = {};  // P's columns of those axes (P a for a by these axes)
   int begin[5] = {};      // multiples of 4
@@ -107,6 +118,7 @@ void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_column
     for (int j = 0; j < 4; ++j) z.n[j][k] = 0.0f;
     z.lower[k] = z.upper[k] = 0.0f;
     z.yaw_pos[k] = z.yaw_neg[k] = z.thrust_pos[k] = z.thrust_neg[k] = 0.0f;
+    for (int i = 0; i < N; ++i) z.term[i][k] = 0.0f;
   }
   for (int& b : z.begin) b = 0;
   for (int& c : z.column) c = -1;
@@ -146,12 +158,23 @@ void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_column
   for (int i = 0; i < N; ++i) detail::add_normal(z, z.begin[3], unit[i], e_yaw, e_thrust);
   z.begin[4] = (z.begin[4] + 3) / 4 * 4;
   for (int k = 0; k < z.begin[4]; ++k) {
+    for (int i = 0; i < N; ++i) {
+      const float c = z.n[0][k] * z.g[i][0] + z.n[1][k] * z.g[i][1] + z.n[2][k] * z.g[i][2] +
+                      z.n[3][k] * z.g[i][3];
+      z.term[i][k] = c < kInSlabFace && c > -kInSlabFace ? 0.0f : c;
+    }
     z.yaw_pos[k] = z.n[2][k] > 0.0f ? z.n[2][k] : 0.0f;
     z.yaw_neg[k] = z.n[2][k] < 0.0f ? z.n[2][k] : 0.0f;
     z.thrust_pos[k] = z.n[3][k] > 0.0f ? z.n[3][k] : 0.0f;
     z.thrust_neg[k] = z.n[3][k] < 0.0f ? z.n[3][k] : 0.0f;
   }
-  z.ready = z.begin[2] > z.begin[1];  // no normal to three motors: rank below 4
+  // rank 4: some slab normal to three motors is crossed by a fourth (three motors of a table
+  // with a zero axis, PX4's tri_y padded with a zero yaw column, give a normal that none
+  // crosses: the zonotope is flat and its ray casts have no slab to stop them)
+  bool crossed = false;
+  for (int k = z.begin[1]; k < z.begin[2]; ++k)
+    for (int i = 0; i < N; ++i) crossed |= z.term[i][k] != 0.0f;
+  z.ready = crossed;
 }
 
 MIXER_FP_STRICT_END

@@ -45,7 +45,7 @@ void float_property(py::class_<Store>& c, const char* name, const char* doc) {
         mixer::MixerConfig config = s.config;
         config.*Field = value;
         mixer::validate_config(config);  // the installed MIXER_ENSURE handler raises
-        s.config = config;
+        mixer_binding::configure(s, config);
       },
       doc);
 }
@@ -93,18 +93,24 @@ void bind_mixer(py::module_& m) {
         int k = 0;
         while (k < 4 && a != kAlgorithms[k]) ++k;
         require(k < 4, "algorithm must be 'clip', 'px4', 'px4-ca' or 'prioritized'");
-        s.config.algorithm = static_cast<mixer::Algorithm>(k);
+        mixer::MixerConfig config = s.config;
+        config.algorithm = static_cast<mixer::Algorithm>(k);
+        mixer_binding::configure(s, config);
       });
   c.def_property(
       "airmode", [](const Store& s) { return static_cast<int>(s.config.airmode); },
       [](Store& s, int a) {
         require(a >= 0 && a <= 2, "airmode must be 0, 1 or 2");
-        s.config.airmode = static_cast<mixer::Airmode>(a);
+        mixer::MixerConfig config = s.config;
+        config.airmode = static_cast<mixer::Airmode>(a);
+        mixer_binding::configure(s, config);
       });
   using Config = mixer::MixerConfig;
   float_property<&Config::thrust_model_factor>(c, "thrust_model_factor", "f, [0, 1]");
   float_property<&Config::idle>(c, "idle", "idle motor command y_idle, [0, 1)");
   float_property<&Config::slew_rate>(c, "slew_rate", "motor command units per second; 0 = off");
   float_property<&Config::yaw_headroom>(c, "yaw_headroom", "px4 mix_yaw headroom, [0, 1]");
+  c.def_static(
+      "_builds", [] { return mixer_binding::mixers_built; }, "Mixer<N, M>s built so far");
   mixer_binding::bind_prioritized(c);  // budget, yaw_reserve, order: bind_mixer_prioritized.cpp
 }

@@ -24,7 +24,7 @@ void checked_float(py::class_<Store>& c, const char* name, const char* doc) {
         mixer::MixerConfig config = s.config;
         config.*Field = value;
         mixer::validate_config(config);  // the installed MIXER_ENSURE handler raises
-        s.config = config;
+        configure(s, config);
       },
       doc);
 }
@@ -48,7 +48,7 @@ void set_order(Store& s, const std::vector<std::string>& names) {
     seen |= 1u << g;
     config.order[k] = static_cast<mixer::Group>(g);
   }
-  s.config = config;
+  configure(s, config);
 }
 
 }  // namespace

@@ -1,29 +1,23 @@
 // Runs cycles of mixer/mix.hpp on a Mixer's store (mixer_store.hpp): mix_one and mix_batch.
-// The row loop of the store's (N, M) (mixer_rows.hpp) runs without the GIL, on the commands
-// as given (float32) or converted row by row (any other dtype, read as float64), and writes
-// into the result arrays allocated here: no copy of the commands, none of the results.
+// The row loop (mixer_rows.hpp) of the store's engine (mixer_engine.hpp) runs without the
+// GIL, on the commands as given (float32) or converted row by row (any other dtype, read as
+// float64), and writes into the result arrays allocated here: no copy of the commands, none
+// of the results.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 
+#include "mixer_engine.hpp"
 #include "mixer_rows.hpp"
 #include "mixer_store.hpp"
 
 namespace mixer_binding {
 namespace {
-
-// The loop of Mixer<n, width>: 4 tables of 8 (mixer_rows.hpp), built once.
-RunRows row_loop(int width, int n) {
-  static const std::array<RowTable, 4> loops{rows_4_small(), rows_4_large(), rows_6_small(),
-                                             rows_6_large()};
-  const std::size_t table = (width == 4 ? 0u : 2u) + (n > 8 ? 1u : 0u);
-  return loops[table][static_cast<std::size_t>((n - 1) % 8)];
-}
 
 // Commands of shape (M,) or (K, M): float32 as they are (contiguous), any other numeric dtype
 // as float64, converted to float32 in the row loop (mixer_rows.hpp: to_float).
@@ -101,13 +95,13 @@ py::object run(Store& s, const py::object& type, const py::handle& commands, dou
                   static_cast<float>(dt), out.mutable_data(), thrust.mutable_data(),
                   achieved.mutable_data(), unallocated.mutable_data(), saturation.mutable_data(),
                   motor_limit.mutable_data(), flags.mutable_data()};
-  const RunRows loop = row_loop(s.width, s.n);
-  Store local = s;
+  const std::shared_ptr<const RowEngine> engine = s.engine;  // alive if configure() replaces it
+  mixer::MixerState<kRotors> state = s.state;
   {
     py::gil_scoped_release release;
-    loop(local, rows);
+    engine->run(state, rows);
   }
-  s.state = local.state;
+  s.state = state;
   const py::object f = ndim == 1 ? py::object(py::int_(flags.at(0))) : py::object(flags);
   return type(out, thrust, achieved, unallocated, saturation, motor_limit, f);
 }

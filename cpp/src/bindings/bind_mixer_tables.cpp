@@ -2,15 +2,20 @@
 // the axis subset and the output limits are checked here (ValueError), then the m given
 // columns are scattered to the six padded ones (zero columns for the absent axes); which of
 // them the Mixer<N, 4> or Mixer<N, 6> that runs takes: width, padded, column (mixer_store.hpp).
+// That Mixer (the store's engine, mixer_engine.hpp) is built here, and configured by setters.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <array>
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "mixer/checked_tables.hpp"
 #include "mixer/config.hpp"
 #include "mixer/tables.hpp"
+#include "mixer_engine.hpp"
 #include "mixer_store.hpp"
 
 namespace mixer_binding {
@@ -81,7 +86,25 @@ Store make_store(const std::vector<std::string>& axes, const Doubles& mix, const
   // would fall back on is refused here, at construction (the handler raises ValueError).
   mixer::CheckedTables<kRotors, kMaxAxes> checked;
   mixer::check_tables(s.t, checked);
+  s.engine = build_engine(s);  // once: the calls reuse it (mixer_engine.hpp)
   return s;
+}
+
+// Mixer<n, width>'s builder: 4 tables of 8 (mixer_engine.hpp), made once.
+std::shared_ptr<RowEngine> build_engine(const Store& s) {
+  static const std::array<BuildTable, 4> builds{rows_4_small(), rows_4_large(), rows_6_small(),
+                                                rows_6_large()};
+  const std::size_t table = (s.width == 4 ? 0u : 2u) + (s.n > 8 ? 1u : 0u);
+  return builds[table][static_cast<std::size_t>((s.n - 1) % 8)](s);
+}
+
+void configure(Store& s, const mixer::MixerConfig& config) {
+  s.config = config;
+  if (s.engine.use_count() == 1) {
+    s.engine->set_config(config);
+  } else {  // another holder runs on it or keeps it (the GIL is held: the count is exact)
+    s.engine = build_engine(s);
+  }
 }
 
 }  // namespace mixer_binding

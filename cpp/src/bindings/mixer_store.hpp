@@ -10,6 +10,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,13 @@ using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 constexpr int kRotors = mixer::kMaxRotors;  // largest N bound (16, the header's)
 
-struct Store {  // what one Python Mixer owns; the row loop works on a private copy
+// The Mixer<N, M> of a store, built once from its tables (mixer_engine.hpp): a cycle
+// costs the mixing only, not the table set-up (most of a prioritized call when it was not).
+struct RowEngine;
+// Mixer._builds(): what tests/test_cpp_mixer_binding.py counts to see mix_one build none.
+inline std::size_t mixers_built = 0;
+
+struct Store {  // what one Python Mixer owns; the row loop works on a copy of its state
   int n = 0, m = 0;
   int axis[mixer::kMaxAxes] = {};  // Axis value (= padded column) of each of the m table columns
   int width = 0;                     // M of the Mixer<N, M> that runs: 4 if m <= 4, else 6
@@ -36,6 +43,7 @@ struct Store {  // what one Python Mixer owns; the row loop works on a private c
   mixer::MixerConfig config;
   mixer::MixerState<kRotors> state;
   py::object spare;  // the last result block, reused once unreferenced (bind_mixer_run.cpp)
+  std::shared_ptr<RowEngine> engine;  // built by make_store for config; configure() keeps it so
 };
 
 // Raises ValueError("Mixer: <message>") unless ok.
@@ -47,6 +55,13 @@ inline void require(bool ok, const std::string& message) {
 // output_max (N,), scales (M,) or None; all checked, converted to float32 and padded.
 Store make_store(const std::vector<std::string>& axes, const Doubles& mix, const Doubles& eff,
                  const Doubles& out_min, const Doubles& out_max, const py::object& scales);
+
+// The engine of the store's (width, n) for its tables and config (bind_mixer_run.cpp).
+std::shared_ptr<RowEngine> build_engine(const Store& s);
+
+// Stores a validated config and applies it to the engine: in place (Mixer::set_config) unless
+// a running cycle or a FailoverMixer's copy of the store holds it too; then a new one.
+void configure(Store& s, const mixer::MixerConfig& config);
 
 // One cycle (ndim 1) or K cycles (ndim 2) as `type` (MixOutput or MixBatch), GIL released;
 // dt in s. Updates s.state.

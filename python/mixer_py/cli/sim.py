@@ -7,7 +7,6 @@ option, exit status 2, no traceback. Usage: docs/simulation.md.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from collections.abc import Callable
 from dataclasses import replace
@@ -20,7 +19,7 @@ from ..sim.loop import RATE_RANGE, check_loop_flyable, run_closed_loop
 from ..sim.metrics import report as scenario_report
 from ..sim.metrics import report_text as scenario_text
 from ..sim.motor import MotorModel
-from ..sim.open_loop import Engine, SimInputError, read_speed_schedule, run_open_loop
+from ..sim.open_loop import Engine, read_speed_schedule, run_open_loop
 from ..sim.plots import plot_run
 from ..sim.report import sim_report, sim_text, write_trajectory_csv
 from ..sim.scenarios import FAILURE_KINDS, SCENARIOS, MotorFailure, Scenario, scenario
@@ -30,6 +29,7 @@ from .arguments import add_body_argument, fraction, non_negative, positive, roto
 from .base import Subcommands, fail
 from .progress import Progress, terminal_progress
 from .sim_monte_carlo import add_monte_carlo_options, misuse, run_monte_carlo
+from .sim_run import given_options, print_report, run_errors
 
 
 def rate(text: str) -> float:
@@ -159,8 +159,7 @@ def scenario_failures(args: argparse.Namespace) -> tuple[MotorFailure, ...] | No
     scenario's own. ValueError for options that cannot be applied."""
     base = SCENARIOS[args.scenario].failures if args.scenario in SCENARIOS else ()
     if args.failed is None:
-        options = [f"--{n.replace('_', '-')}" for n in ("fail_at", "failure", "remaining")
-                   if getattr(args, n) is not None]  # fmt: skip
+        options = given_options(args, ("fail_at", "failure", "remaining"))
         if not options:
             return None
         if not base:
@@ -184,8 +183,7 @@ def run_sim(args: argparse.Namespace) -> int:
     if problem := misuse(args):  # the Monte-Carlo options
         return fail(problem)
     if args.scenario is not None:
-        given = [f"--{n}" for n in ("dt", "duration", "attitude", "engine", "output")
-                 if getattr(args, n) is not None]  # fmt: skip
+        given = given_options(args, ("dt", "duration", "attitude", "engine", "output"))
         if given:
             return fail(f"{', '.join(given)}: for --open-loop only, not with --scenario")
         if args.monte_carlo is not None:
@@ -193,7 +191,7 @@ def run_sim(args: argparse.Namespace) -> int:
         return run_scenario(args)
     scenario_only = ("algorithm", "rate", "plot", "failed", "fail_at", "failure", "remaining",
                      "wind", "turbulence", "failure_tables")  # fmt: skip
-    given = [f"--{n.replace('_', '-')}" for n in scenario_only if getattr(args, n) is not None]
+    given = given_options(args, scenario_only)
     if given:
         return fail(f"{', '.join(given)}: for --scenario only, not with --open-loop")
     return run_open_loop_command(args)
@@ -208,7 +206,7 @@ def run_open_loop_command(args: argparse.Namespace) -> int:
     engine: Engine = "python" if args.engine is None else args.engine
     if engine == "cpp" and attitude != "quaternion":
         return fail("--engine cpp integrates a quaternion attitude: use --attitude quaternion")
-    try:
+    with run_errors(args.output) as outcome:  # SimInputError: a ValueError
         check_loop_flyable(airframe, dt)
         model = VehicleModel.from_airframe(airframe)
         motors = MotorModel.from_airframe(airframe)
@@ -216,15 +214,12 @@ def run_open_loop_command(args: argparse.Namespace) -> int:
         trajectory = run_open_loop(model, motors, schedule, dt, attitude, args.duration, engine)
         if args.output:
             write_trajectory_csv(args.output, airframe, trajectory)
-    except (SimInputError, ValueError) as exc:
-        return fail(str(exc))
-    except OSError as exc:
-        return fail(f"{args.output}: cannot write: {exc.strerror or exc}")
+    if outcome.failed is not None:
+        return outcome.failed
     settings = {"dt": dt, "attitude": attitude, "engine": engine,
                 "speeds_file": args.open_loop, "output": args.output}  # fmt: skip
-    report = sim_report(airframe, trajectory, settings, args.efficiency)
-    print(json.dumps(report, indent=2) if args.json else sim_text(report))
-    return 0
+    return print_report(args, sim_report(airframe, trajectory, settings, args.efficiency),
+                        sim_text)  # fmt: skip
 
 
 def chosen_scenario(args: argparse.Namespace) -> Scenario:
@@ -245,19 +240,15 @@ def chosen_scenario(args: argparse.Namespace) -> Scenario:
 def run_scenario(args: argparse.Namespace) -> int:
     """`sim AIRFRAME --scenario NAME`: fly it, print the metrics, plot when asked."""
     refuse_overwriting_inputs([args.plot], [args.airframe, args.body])  # main: exit 2
-    with terminal_progress(f"sim {args.scenario}", " s") as bar:
-        try:
-            chosen = chosen_scenario(args)
-            result = run_closed_loop(chosen, None if bar is None else _seconds(bar, chosen))
-            if args.plot:
-                plot_run(result, args.plot)
-        except ValueError as exc:
-            return fail(str(exc))
-        except OSError as exc:
-            return fail(f"{args.plot}: cannot write: {exc.strerror or exc}")
-    metrics = scenario_report(result, args.efficiency)
-    print(json.dumps(metrics, indent=2) if args.json else scenario_text(metrics))
-    return 0
+    # run_errors inside the bar's block: an error line is printed before the bar is cleared
+    with terminal_progress(f"sim {args.scenario}", " s") as bar, run_errors(args.plot) as outcome:
+        chosen = chosen_scenario(args)
+        result = run_closed_loop(chosen, None if bar is None else _seconds(bar, chosen))
+        if args.plot:
+            plot_run(result, args.plot)
+    if outcome.failed is not None:
+        return outcome.failed
+    return print_report(args, scenario_report(result, args.efficiency), scenario_text)
 
 
 def _seconds(bar: Progress, chosen: Scenario) -> Callable[[float], None]:

@@ -8,7 +8,6 @@ apply to every run."""
 from __future__ import annotations
 
 import argparse
-import json
 from collections.abc import Callable
 from typing import Any
 
@@ -17,8 +16,8 @@ from ..sim.monte_carlo import BOUNDS, MAX_RUNS, NOISE, run_batch
 from ..sim.monte_carlo_summary import plot_summary, summary, summary_text
 from ..sim.scenarios import Scenario
 from .analyze import plot_target_problem
-from .base import fail
 from .progress import terminal_progress
+from .sim_run import given_options, print_report, run_errors
 from .sweep import counting
 
 OPTIONS = ("monte_carlo", "seed", "jobs")
@@ -36,7 +35,7 @@ def add_monte_carlo_options(sim: argparse.ArgumentParser) -> None:
 
 def misuse(args: argparse.Namespace) -> str:
     """Why the Monte-Carlo options cannot be used as given, or ''."""
-    given = [f"--{n.replace('_', '-')}" for n in OPTIONS if getattr(args, n) is not None]
+    given = given_options(args, OPTIONS)
     if not given:
         return ""
     if args.scenario is None:
@@ -54,7 +53,7 @@ def run_monte_carlo(args: argparse.Namespace, chosen: Callable[[], Scenario]) ->
     """The runs of the scenario chosen() builds from the options; print, plot when asked."""
     refuse_overwriting_inputs([args.plot], [args.airframe, args.body])  # main: exit 2
     seed = 0 if args.seed is None else args.seed
-    try:
+    with run_errors(args.plot) as outcome:
         scenario = chosen()
         with terminal_progress(f"sim {scenario.name} --monte-carlo", " runs") as progress:
             runs = run_batch(scenario, args.monte_carlo, seed, args.jobs, progress,
@@ -62,12 +61,9 @@ def run_monte_carlo(args: argparse.Namespace, chosen: Callable[[], Scenario]) ->
         report = monte_carlo_report(scenario, seed, runs)
         if args.plot:
             plot_summary(report, args.plot)
-    except ValueError as exc:
-        return fail(str(exc))
-    except OSError as exc:
-        return fail(f"{args.plot}: cannot write: {exc.strerror or exc}")
-    print(json.dumps(report, indent=2) if args.json else summary_text(report))
-    return 0
+    if outcome.failed is not None:
+        return outcome.failed
+    return print_report(args, report, summary_text)
 
 
 def monte_carlo_report(scenario: Scenario, seed: int, runs: list[dict[str, Any]]) -> (
