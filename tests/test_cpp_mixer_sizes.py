@@ -71,9 +71,11 @@ def test_cpp_equals_the_reference(
 ) -> None:
     if (tables.mix.shape, algorithm, airmode) == ((13, 6), "px4", 0):
         request.applymarker(pytest.mark.xfail(strict=True, reason=(
-            "mixer headers (not the binding: Mixer<13, 6> has no padded column): px4 airmode "
-            "0 on the tilted 13-ring differs from the float64 reference by up to 1e-3 in 37 "
-            "of 4,000 rows (pitch entries down to 0.005); airmodes 1, 2 and px4-ca by < 1e-6")))
+            "px4 airmode 0's map is ill-conditioned on the tilted 13-ring: mix entries of "
+            "0.0047 and 0.021 each decide a desaturation gain (sensitivity up to 3.9e4), so "
+            "float32 rounding of 9e-8 becomes 1e-3 (row 3984; 37 of 4,000 rows over 1e-5; a "
+            "float32 emulation in the same order matches the C++ bit for bit, the same in "
+            "float64 the reference to 1e-12); airmodes 1, 2 and px4-ca agree to < 1e-6")))
     c = commands(tables, 4000, seed=len(tables.axes) * 100 + tables.mix.shape[0] + airmode)
     got = mix_commands(tables, c, MixerSettings(algorithm, airmode))
     ref = reference_mix(as_float32(tables), c, algorithm=algorithm, airmode=airmode)

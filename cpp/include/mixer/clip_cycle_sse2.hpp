@@ -1,8 +1,10 @@
 // The register-only clip cycle (SSE2): Mixer::mix()'s fast path for the common cycle (clip,
-// thrust model factor f = 0 so thrust = y, no slew, no stopped motor, valid dt), M == 4 and
-// any N (padded to a multiple of 4 with inert motors, padding.hpp). It must equal the portable cycle bit for bit: clip_mix (clip.hpp), the
-// state and output stores, motor_limit_codes (output_stage.hpp) and allocation_feedback
-// (feedback.hpp), each with the arithmetic of its portable loop in the same order per element.
+// thrust model factor f = 0 so thrust = y, no slew, no stopped motor, valid dt, a finite
+// command), M == 4 and any N (padded to a multiple of 4 with inert motors, padding.hpp). It
+// must equal the portable cycle bit for bit: sanitize_command (sanitize.hpp), clip_mix
+// (clip.hpp), the state and output stores, motor_limit_codes (output_stage.hpp) and
+// allocation_feedback (feedback.hpp), each with the arithmetic of its portable loop in the
+// same order per element.
 // Its gain is that y stays in registers from the clamp to the last store, where the portable
 // path writes y to the stack and reloads it for every step. Empty without __SSE2__: the
 // portable cycle is then the only one (mix.hpp chooses).
@@ -37,28 +39,58 @@ MIXER_INLINE void store_lanes(float* dst, __m128 v, int count) {
   }
 }
 
+// v's lane `lane` in every lane: pshufd, one instruction (shufps, destructive without AVX,
+// takes a register copy first). Bit moves only: the same floats.
+template <int kLane>
+MIXER_INLINE __m128 broadcast_lane(__m128 v) {
+  constexpr int kPick = kLane * 0x55;
+  return _mm_castsi128_ps(_mm_shuffle_epi32(_mm_castps_si128(v), kPick));
+}
+
+// True if every entry of command (dim 4) is finite (sanitize_command's bit test): the
+// cycle below takes only those, so that the command is its own sanitized command and the
+// demand needs no mask; a non-finite entry (rare) goes through the portable cycle.
+MIXER_INLINE bool finite_command(const float (&command)[4]) {
+  const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(command));
+  const __m128i exponent = _mm_set1_epi32(0x7f800000);
+  const __m128i non_finite = _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent);
+  return _mm_movemask_ps(_mm_castsi128_ps(non_finite)) == 0;
+}
+
+// dt finite and >= 0 (-0 included), on its bits: two integer compares, the first enough for
+// any dt > 0 (is_finite and a float compare took seven instructions).
+MIXER_INLINE bool valid_step_sse2(float dt) {
+  std::uint32_t bits = 0u;
+  std::memcpy(&bits, &dt, sizeof bits);
+  return bits < 0x7f800000u || bits == 0x80000000u;
+}
+
 // mix_columns: the mix by column (dim 4 x P), effectiveness_columns: the effectiveness by
 // column (dim P x 4), limits: thrust = command limits (f = 0); all 16-byte aligned (aligned
 // loads). P: N rounded up to a multiple of 4, the P - N padding motors inert (padding.hpp:
 // mix 0, limits 0, effectiveness -0 so that their products add nothing, -0 included).
-// sanitized, demand: dim 4, command units (sanitize.hpp). Writes state.previous,
-// state.initialised and every field of result except flags (dim N).
+// command: dim 4, command units, every entry finite (finite_command), so that it is its own
+// sanitized command (sanitize_command); lower: the range lower ends (AxisIndex::lower);
+// config_flags: PreparedTables::config_flags. Writes state.previous, state.initialised and
+// every field of result (dim N).
 template <int N, int P = N>
 MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][P],
                                   const float (&effectiveness_columns)[P][4],
-                                  const MotorLimits<P>& limits, const float (&sanitized)[4],
-                                  const float (&demand)[4], MixerState<N>& state,
-                                  MixResult<N, 4>& result) {
+                                  const MotorLimits<P>& limits, const float (&command)[4],
+                                  const float (&lower)[4], std::uint32_t config_flags,
+                                  MixerState<N>& state, MixResult<N, 4>& result) {
   static_assert(P >= N && P % 4 == 0 && P - N < 4, "P: N rounded up to a multiple of 4");
   constexpr int kBlocks = P / 4;
   // At least one slot: an explicit instantiation compiles this for any N (never called
   // unless P % 4 == 0), and a zero-size array is ill-formed.
   constexpr int kSlots = kBlocks > 0 ? kBlocks : 1;
-  const __m128 d = _mm_loadu_ps(demand);
-  const __m128 d0 = _mm_shuffle_ps(d, d, 0x00);
-  const __m128 d1 = _mm_shuffle_ps(d, d, 0x55);
-  const __m128 d2 = _mm_shuffle_ps(d, d, 0xaa);
-  const __m128 d3 = _mm_shuffle_ps(d, d, 0xff);
+  // sanitize_command's clamp (its SSE2 form: max then min) of the finite command s.
+  const __m128 s = _mm_loadu_ps(command);
+  const __m128 d = _mm_min_ps(_mm_max_ps(s, _mm_loadu_ps(lower)), _mm_set1_ps(1.0f));
+  const __m128 d0 = broadcast_lane<0>(d);
+  const __m128 d1 = broadcast_lane<1>(d);
+  const __m128 d2 = broadcast_lane<2>(d);
+  const __m128 d3 = broadcast_lane<3>(d);
   __m128 y[kSlots];
   __m128i codes[kSlots];
   MIXER_UNROLL  // unrolled, y and the codes stay in registers (a loop spills them)
@@ -79,8 +111,8 @@ MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][P],
     store_lanes(result.thrust + i, yb, lanes);
     // motor_limit_codes (its SSE2 form): -1 at lo, +1 at hi (+1 when both).
     const __m128i upper = _mm_castps_si128(_mm_cmpge_ps(yb, _mm_load_ps(limits.at_hi + i)));
-    const __m128i lower = _mm_castps_si128(_mm_cmple_ps(yb, _mm_load_ps(limits.at_lo + i)));
-    codes[b] = _mm_sub_epi32(_mm_andnot_si128(upper, lower), upper);
+    const __m128i at_lo = _mm_castps_si128(_mm_cmple_ps(yb, _mm_load_ps(limits.at_lo + i)));
+    codes[b] = _mm_sub_epi32(_mm_andnot_si128(upper, at_lo), upper);
   }
   state.initialised = true;
   constexpr int kPairs = N / 8;  // blocks of 8 real codes: one 8-byte store each
@@ -98,27 +130,34 @@ MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][P],
     std::memcpy(result.motor_limit + 4 * b, &bytes, static_cast<unsigned>(count));
   }
   // allocation_feedback: effectiveness_times' even and odd partial sums in its order,
-  // then the saturation codes as `above - below` from the compare masks.
+  // then the saturation codes as `above - below` from the compare masks. A padding motor's
+  // product is -0 and x + -0 is x: its product is left out (the odd sum of N = 1, no
+  // product at all, is +0 as effectiveness_times' is).
   __m128 even = _mm_setzero_ps();
   __m128 odd = _mm_setzero_ps();
   MIXER_UNROLL
   for (int k = 0; k < kBlocks; ++k) {
     const int i = 4 * k;
     const __m128 t = y[k];
-    const __m128 p0 = _mm_mul_ps(_mm_load_ps(effectiveness_columns[i]), _mm_shuffle_ps(t, t, 0x00));
-    const __m128 p1 =
-        _mm_mul_ps(_mm_load_ps(effectiveness_columns[i + 1]), _mm_shuffle_ps(t, t, 0x55));
-    const __m128 p2 =
-        _mm_mul_ps(_mm_load_ps(effectiveness_columns[i + 2]), _mm_shuffle_ps(t, t, 0xaa));
-    const __m128 p3 =
-        _mm_mul_ps(_mm_load_ps(effectiveness_columns[i + 3]), _mm_shuffle_ps(t, t, 0xff));
-    even = _mm_add_ps(k == 0 ? p0 : _mm_add_ps(even, p0), p2);
-    odd = _mm_add_ps(k == 0 ? p1 : _mm_add_ps(odd, p1), p3);
+    const __m128 p0 = _mm_mul_ps(_mm_load_ps(effectiveness_columns[i]), broadcast_lane<0>(t));
+    even = k == 0 ? p0 : _mm_add_ps(even, p0);
+    if (i + 1 < N) {
+      const __m128 p1 =
+          _mm_mul_ps(_mm_load_ps(effectiveness_columns[i + 1]), broadcast_lane<1>(t));
+      odd = k == 0 ? p1 : _mm_add_ps(odd, p1);
+    }
+    if (i + 2 < N) {
+      even = _mm_add_ps(
+          even, _mm_mul_ps(_mm_load_ps(effectiveness_columns[i + 2]), broadcast_lane<2>(t)));
+    }
+    if (i + 3 < N) {
+      odd = _mm_add_ps(
+          odd, _mm_mul_ps(_mm_load_ps(effectiveness_columns[i + 3]), broadcast_lane<3>(t)));
+    }
   }
   const __m128 achieved = _mm_add_ps(even, odd);
   _mm_storeu_ps(result.achieved, achieved);
   _mm_storeu_ps(result.unallocated, _mm_sub_ps(d, achieved));
-  const __m128 s = _mm_loadu_ps(sanitized);
   const __m128 tol = _mm_set1_ps(kSaturationTolerance);
   const __m128i above = _mm_castps_si128(_mm_cmpgt_ps(s, _mm_add_ps(achieved, tol)));
   const __m128i below = _mm_castps_si128(_mm_cmplt_ps(s, _mm_sub_ps(achieved, tol)));
@@ -126,6 +165,7 @@ MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][P],
   const __m128i words = _mm_packs_epi32(code, code);
   const std::int32_t bytes = _mm_cvtsi128_si32(_mm_packs_epi16(words, words));
   std::memcpy(result.saturation, &bytes, sizeof bytes);
+  result.flags = config_flags;
 }
 
 MIXER_FP_STRICT_END

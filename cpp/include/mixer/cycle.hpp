@@ -90,7 +90,7 @@ MIXER_INLINE std::uint32_t algorithm_outputs(const PreparedTables<N, M, P>& p,
 // kRare: the cycle is a rare one (the Mixer has a fast path for its common cycle).
 template <bool kRare, int N, int M, bool P>
 MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y)[N],
-                               const bool (&stopped)[N], bool any_stopped,
+                               MixerState<N>& state, bool any_stopped,
                                const float (&sanitized)[M], const float (&demand)[M],
                                MixResult<N, M>& result) {
   // f = 0: the thrust is y itself (no copy).
@@ -103,19 +103,19 @@ MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y
   // No SIMD (a Cortex-M): the same in one unrolled pass (finish_scalar.hpp), or in a
   // rolled one for a rare cycle (clip_cycle_scalar.hpp: less flash).
   if constexpr (kRare) {
-    finish_rolled(p.effectiveness_columns, p.clip_bounds, y, thrust, stopped, sanitized, demand,
-                  result);
+    finish_rolled(p.effectiveness_columns, p.clip_bounds, y, thrust, state.stopped, sanitized,
+                  demand, result);
     return;
   } else {
 #if defined(MIXER_FINISH_M4)
     if constexpr (kFinishM4<N, M>) {  // a Cortex-M4F: the same in Thumb-2 (finish_m4.hpp)
-      return finish_m4(p.effectiveness_columns, p.clip_bounds, y, thrust, stopped, sanitized,
-                       demand, result);
+      return finish_m4(p.effectiveness_columns, p.clip_bounds, y, state.previous, thrust,
+                       state.stopped, sanitized, demand, result);
     }
 #endif
     finish_scalar(p.effectiveness_columns, p.clip_bounds, y, thrust, sanitized, demand, result);
     for (int i = 0; i < N && any_stopped; ++i) {
-      result.motor_limit[i] = stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
+      result.motor_limit[i] = state.stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
     }
     return;
   }
@@ -128,7 +128,7 @@ MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y
   }
   motor_limit_codes(thrust, p.limits, result.motor_limit);
   for (int i = 0; i < N && any_stopped; ++i) {
-    result.motor_limit[i] = stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
+    result.motor_limit[i] = state.stopped[i] ? kMotorLimitStopped : result.motor_limit[i];
   }
   allocation_feedback(p.effectiveness_columns, thrust, sanitized, demand, result.achieved,
                       result.unallocated, result.saturation);
@@ -179,10 +179,10 @@ MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>&
       flags |= slew_commands(step, state, stopped, y) ? kFlagSlewLimited : 0u;
     }
   }
-  MIXER_UNROLL_SCALAR
-  for (int i = 0; i < N; ++i) state.previous[i] = y[i];
+  MIXER_UNROLL_SCALAR  // (or finish_m4 copies y: kFinishM4Previous)
+  for (int i = 0; i < N && !kFinishM4Previous<L, N, M>; ++i) state.previous[i] = y[i];
   state.initialised = true;
-  finish_cycle<L::only(Algorithm::Clip)>(p, y, state.stopped, stopped, sanitized, demand, result);
+  finish_cycle<L::only(Algorithm::Clip)>(p, y, state, stopped, sanitized, demand, result);
   result.flags = flags;
 }
 

@@ -1,6 +1,7 @@
 // The general cycle's (cycle.hpp) command sanitizing and stopped motors (docs/mixer.md
-// sections 2 and 4.4) on a Cortex-M4F, in Thumb-2: the same floats as sanitize_command and
-// stopped_to_zero, in fewer instructions and cycles (each says how); elsewhere those two.
+// sections 2 and 4.4), and px4's column adds (section 3), on a Cortex-M4F, in Thumb-2: the
+// same floats as sanitize_command, stopped_to_zero and the portable loops, in fewer
+// instructions and cycles (each says how); elsewhere those.
 // Section 5 on that target: finish_m4.hpp (its MIXER_FINISH_M4 is the test for the target).
 #pragma once
 
@@ -11,6 +12,7 @@
 #include "mixer/output_stage.hpp"
 #include "mixer/sanitize.hpp"
 #include "mixer/types.hpp"
+#include "mixer/vectors.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -85,6 +87,60 @@ MIXER_INLINE void stopped_to_zero_general(float (&y)[N], const bool (&stopped)[N
 #endif
   stopped_to_zero(y, stopped);
 }
+
+// px4's scalar path (px4_scalar.hpp): x = 0, and x += k v (the products first, then the sums:
+// the portable loop's floats). On a Cortex-M4F for 8 motors x is in memory (px4_mix_scalar's
+// out: kPx4XInMemory) and v and x come in by one vldm each and x goes back by one vstm: 19
+// instructions (GCC: 24 with x in registers, 40 from memory).
+template <int N>
+inline constexpr bool kPx4XInMemory =
+#if defined(MIXER_FINISH_M4)
+    N == 8;
+#else
+    false;
+#endif
+#define MIXER_PX4_ADD(I, S) \
+  "vmul.f32 s" #S ", s" #S ", %[k]\n\tvadd.f32 s" #I ", s" #I ", s" #S "\n\t"
+template <int N>
+MIXER_INLINE void zero_x(float (&x)[N]) {
+#if defined(MIXER_FINISH_M4)
+  if constexpr (kPx4XInMemory<N>) {
+    std::uint32_t zero;  // +0.0f by 16-bit integer stores (GCC: a vstr each, twice the flash)
+    __asm("movs %[z], #0\n\tstr %[z], [%[x]]\n\tstr %[z], [%[x], #4]\n\t"
+          "str %[z], [%[x], #8]\n\tstr %[z], [%[x], #12]\n\tstr %[z], [%[x], #16]\n\t"
+          "str %[z], [%[x], #20]\n\tstr %[z], [%[x], #24]\n\tstr %[z], [%[x], #28]"
+          : "=m"(x), [z] "=&l"(zero)
+          : [x] "l"(x)
+          : "cc");
+    return;
+  }
+#endif
+  MIXER_UNROLL
+  for (int i = 0; i < N; ++i) {
+    x[i] = 0.0f;
+  }
+}
+template <int N>
+MIXER_INLINE void add_column(float (&x)[N], const float (&v)[N], float k) {
+#if defined(MIXER_FINISH_M4)
+  if constexpr (kPx4XInMemory<N>) {
+    __asm("vldmia %[x], {s0-s7}\n\tvldmia %[v], {s8-s15}\n\t" MIXER_PX4_ADD(0, 8)
+          MIXER_PX4_ADD(1, 9) MIXER_PX4_ADD(2, 10) MIXER_PX4_ADD(3, 11) MIXER_PX4_ADD(4, 12)
+          MIXER_PX4_ADD(5, 13) MIXER_PX4_ADD(6, 14) MIXER_PX4_ADD(7, 15)
+          "vstmia %[x], {s0-s7}\n\t"
+          : "+m"(x)
+          : [x] "r"(x), [v] "r"(v), [k] "t"(k), "m"(v)
+          : "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11", "s12",
+            "s13", "s14", "s15");
+    return;
+  }
+#endif
+  MIXER_UNROLL
+  for (int i = 0; i < N; ++i) {
+    x[i] += k * v[i];
+  }
+}
+#undef MIXER_PX4_ADD
 
 MIXER_FP_STRICT_END
 }  // namespace mixer

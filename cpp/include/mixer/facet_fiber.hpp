@@ -7,6 +7,7 @@
 // between, 4 free motors, a residual) is left to least_distance.hpp.
 #pragma once
 
+#include "mixer/facet_inside.hpp"
 #include "mixer/facet_ray.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/small_solve.hpp"
@@ -15,9 +16,6 @@
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
-inline constexpr float kTouching = 2e-6f;  // n.a* within this of a bound: the slab is touched
-inline constexpr float kInFace = 1e-4f;    // |n.E_i| below: motor i lies in the face, free
-inline constexpr float kOffFace = 1e-2f;   // |n.E_i| above: held at a limit (between: unclear)
 inline constexpr float kFiberResidual = 1e-5f;  // |E u - a*| allowed, and u past its limits
 inline constexpr int kMaxTouched = 8;            // touched slabs read (more: a vertex; the QP)
 
@@ -56,34 +54,51 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
   return count;
 }
 
-// x (dim r <= 4): free motors' outputs with sum_p E_free[p] x_p = rest, by the normal
-// equations of 3 of them (for r = 4 one held at 0: a point of the line); false if none solve.
-template <int N>
-bool free_motors(const ZonotopeFacets<N>& z, const int (&free)[4], int r, const float (&rest)[4],
-                 float (&x)[4]) {
-  float g[4][4] = {};  // the free motors' generators, gathered
-  for (int p = 0; p < r; ++p)
-    for (int j = 0; j < 4; ++j) g[p][j] = z.g[free[p]][j];
+// y: the outputs of the n free motors use[0..n) with sum_p g[use[p]] y_p = rest, by their
+// normal equations (n known to the compiler: unrolled); false if singular or the residual
+// is above kFiberResidual.
+template <int n>
+MIXER_INLINE bool normal_solve(const float (&g)[4][4], const int (&use)[3], const float (&rest)[4],
+                               float (&y)[3]) {
+  float gu[3][4] = {};
+#pragma GCC unroll 3
+  for (int p = 0; p < n; ++p)
+    for (int j = 0; j < 4; ++j) gu[p][j] = g[use[p]][j];
+  float m[3][3] = {}, b[3] = {};
+#pragma GCC unroll 3
+  for (int p = 0; p < n; ++p) {
+    const float(&gp)[4] = gu[p];
+#pragma GCC unroll 3
+    for (int q = p; q < n; ++q) {  // symmetric: the same products, summed in the same order
+      const float(&gq)[4] = gu[q];
+      m[p][q] = m[q][p] = ((gp[0] * gq[0] + gp[1] * gq[1]) + gp[2] * gq[2]) + gp[3] * gq[3];
+    }
+    b[p] = ((gp[0] * rest[0] + gp[1] * rest[1]) + gp[2] * rest[2]) + gp[3] * rest[3];
+  }
+  if (!solve_rows<n>(m, b, y)) return false;
+  bool met = true;
+  for (int j = 0; j < 4; ++j) {
+    float e = -rest[j];
+#pragma GCC unroll 3
+    for (int p = 0; p < n; ++p) e += gu[p][j] * y[p];
+    met &= e <= kFiberResidual && e >= -kFiberResidual;
+  }
+  return met;
+}
+
+// x (dim r <= 4): free motors' outputs with sum_p g[p] x_p = rest (g: their generators), by
+// the normal equations of 3 of them (for r = 4 one held at 0: a point of the line); false
+// if none solve.
+inline bool free_motors(const float (&g)[4][4], int r, const float (&rest)[4], float (&x)[4]) {
   for (int drop = r == 4 ? 0 : -1; drop < (r == 4 ? 4 : 0); ++drop) {
     int use[3] = {}, n = 0;
     for (int p = 0; p < r; ++p)
       if (p != drop) use[n++] = p;
-    float m[3][3] = {}, b[3] = {}, y[3] = {};
-    for (int p = 0; p < n; ++p) {
-      const float(&gp)[4] = g[use[p]];
-      for (int q = p; q < n; ++q) {  // symmetric: the same products, summed in the same order
-        const float(&gq)[4] = g[use[q]];
-        m[p][q] = m[q][p] = ((gp[0] * gq[0] + gp[1] * gq[1]) + gp[2] * gq[2]) + gp[3] * gq[3];
-      }
-      b[p] = ((gp[0] * rest[0] + gp[1] * rest[1]) + gp[2] * rest[2]) + gp[3] * rest[3];
-    }
-    if (!solve_small(m, b, n, y)) continue;
-    bool met = true;
-    for (int j = 0; j < 4; ++j) {
-      float e = -rest[j];
-      for (int p = 0; p < n; ++p) e += g[use[p]][j] * y[p];
-      met &= e <= kFiberResidual && e >= -kFiberResidual;
-    }
+    float y[3] = {};
+    const bool met = n == 3   ? normal_solve<3>(g, use, rest, y)
+                     : n == 2 ? normal_solve<2>(g, use, rest, y)
+                     : n == 1 ? normal_solve<1>(g, use, rest, y)
+                              : normal_solve<0>(g, use, rest, y);
     if (!met) continue;
     for (int p = 0; p < 4; ++p) x[p] = 0.0f;
     for (int p = 0; p < n; ++p) x[use[p]] = y[p];
@@ -93,12 +108,13 @@ bool free_motors(const ZonotopeFacets<N>& z, const int (&free)[4], int r, const 
 }
 
 // x: in, a point of the line of 4 free motors; out, its point nearest target in limits.
+// g: the free motors' generators.
 template <int N>
-bool nearest_on_line(const ZonotopeFacets<N>& z, const int (&free)[4], const float (&target)[N],
+bool nearest_on_line(const float (&g)[4][4], const int (&free)[4], const float (&target)[N],
                      const float (&lo)[N], const float (&hi)[N], float (&x)[4]) {
   float rows[4][4], w[4];  // E restricted to the free motors, by axis; w: its null vector
   for (int j = 0; j < 4; ++j)
-    for (int p = 0; p < 4; ++p) rows[j][p] = z.g[free[p]][j];
+    for (int p = 0; p < 4; ++p) rows[j][p] = g[p][j];
   bool found = false;
   for (int skip = 3; skip >= 0 && !found; --skip) {
     const int a = skip == 0 ? 1 : 0, b = skip <= 1 ? 2 : 1, c = skip <= 2 ? 3 : 2;
@@ -130,41 +146,52 @@ template <int N>
 bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
                  const float (&a)[4], const float (&target)[N], const float (&lo)[N],
                  const float (&hi)[N], float (&u)[N]) {
-  signed char held[N];  // -1 at lo, +1 at hi, 0 free
-  for (int i = 0; i < N; ++i) held[i] = lo[i] == hi[i] ? -1 : 0;
+  static_assert(N <= 16, "motor bits in std::uint16_t");
+  const unsigned stopped = detail::equal_motors(lo, hi);  // held there, whatever a slab says
   int slab[kMaxTouched];
   bool top[kMaxTouched];
   const int touched = detail::touched_slabs(z, lower, upper, a, slab, top);
   if (touched <= 0) return false;  // none (a* inside Z), or more than kMaxTouched
+  const unsigned live = ~stopped;
+  unsigned at_hi = 0u, at_lo = 0u;  // held by the touched slabs (zonotope.hpp's motor bits)
   for (int t = 0; t < touched; ++t) {
     const int k = slab[t];
-    for (int i = 0; i < N; ++i) {
-      const float c = top[t] ? z.term[i][k] : -z.term[i][k];  // 0 below kInSlabFace
-      const float size = c < 0.0f ? -c : c;
-      if (size <= kInFace || lo[i] == hi[i]) continue;
-      if (size < kOffFace) return false;
-      const signed char side = c > 0.0f ? 1 : -1;
-      if (held[i] == -side) return false;  // two slabs disagree: not this a*
-      held[i] = side;
-    }
+    if ((z.unclear[k] & live) != 0u) return false;  // a motor neither in the face nor off it
+    const unsigned up = (top[t] ? z.pos[k] : z.neg[k]) & live;
+    const unsigned down = (top[t] ? z.neg[k] : z.pos[k]) & live;
+    if (((up & at_lo) | (down & at_hi)) != 0u) return false;  // two slabs disagree: not this a*
+    at_hi |= up, at_lo |= down;
   }
-  int free[4], r = 0;
-  float rest[4] = {a[0], a[1], a[2], a[3]};  // a* less what the held motors make
-  for (int i = 0; i < N; ++i) {
-    if (held[i] == 0 && r == 4) return false;
-    if (held[i] == 0) free[r++] = i;
-    const float v = held[i] > 0 ? hi[i] : lo[i];
-    for (int j = 0; j < 4 && held[i] != 0; ++j) rest[j] -= z.g[i][j] * v;
+  constexpr unsigned all = N == 16 ? 0xffffu : (1u << N) - 1u;
+  const unsigned held = (stopped | at_hi | at_lo) & all;
+  const unsigned loose = all & ~held;
+  float rest[4] = {a[0], a[1], a[2], a[3]};  // a* less what the held motors make, in order
+  for (unsigned bits = held; bits != 0u; bits &= bits - 1u) {
+    const int i = __builtin_ctz(bits);
+    const float v = ((at_hi >> i) & 1u) != 0u ? hi[i] : lo[i];
+    for (int j = 0; j < 4; ++j) rest[j] -= z.g[i][j] * v;
+  }
+  int free[4] = {};
+  float g[4][4] = {};  // the free motors' generators, gathered
+  int r = 0;
+  for (unsigned bits = loose; bits != 0u; bits &= bits - 1u, ++r) {
+    if (r == 4) return false;  // more than 4 free motors
+    free[r] = __builtin_ctz(bits);
+    for (int j = 0; j < 4; ++j) g[r][j] = z.g[free[r]][j];
   }
   float x[4] = {};
-  if (!detail::free_motors(z, free, r, rest, x)) return false;
-  if (r == 4 && !detail::nearest_on_line(z, free, target, lo, hi, x)) return false;
-  for (int p = 0; p < r; ++p) {
-    const int i = free[p];
-    if (!(x[p] >= lo[i] - kFiberResidual && x[p] <= hi[i] + kFiberResidual)) return false;
+  if (!detail::free_motors(g, r, rest, x)) return false;
+  if (r == 4 && !detail::nearest_on_line(g, free, target, lo, hi, x)) return false;
+  for (int q = 0; q < r; ++q) {
+    const int i = free[q];
+    if (!(x[q] >= lo[i] - kFiberResidual && x[q] <= hi[i] + kFiberResidual)) return false;
   }
-  for (int i = 0; i < N; ++i) u[i] = held[i] > 0 ? hi[i] : lo[i];
-  for (int p = 0; p < r; ++p) u[free[p]] = x[p];
+  for (int i = 0; i < N; ++i) u[i] = lo[i];
+  for (unsigned bits = at_hi; bits != 0u; bits &= bits - 1u) {
+    const int i = __builtin_ctz(bits);
+    u[i] = hi[i];
+  }
+  for (int q = 0; q < r; ++q) u[free[q]] = x[q];
   return true;
 }
 

@@ -16,6 +16,7 @@ MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
 inline constexpr float kParallelRay = 1e-6f;  // |n.v| / |v| below: the slab does not bound
+inline constexpr float kTouching = 2e-6f;  // n.a* within this of a bound: the slab is touched
 
 // A level's question: x = f + lambda v with yaw free over f_yaw + [0, yaw] (or [yaw, 0]
 // when yaw < 0: every level's segment has an end at f's yaw) and thrust over [0, t_hi]; v
@@ -162,31 +163,6 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
     }
   }
   range.lo = lam_lo, range.hi = lam_hi;
-#endif
-}
-
-// True when x (roll, pitch, yaw, thrust) lies in every slab of E alone: in Z. A saturating
-// demand is usually out of several slabs: the first group of 4 that holds one ends it.
-template <int N>
-bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                 const float (&x)[4]) {
-#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
-  for (int k = z.begin[1]; k < z.begin[2]; k += 4) {
-    const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
-                         _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
-    const __m128 nx = dot4<15u>(n, x);
-    const __m128 out = _mm_or_ps(_mm_cmplt_ps(nx, _mm_loadu_ps(lower + k)),
-                                 _mm_cmpgt_ps(nx, _mm_loadu_ps(upper + k)));
-    if (_mm_movemask_ps(out) != 0) return false;
-  }
-  return true;
-#else
-  for (int k = z.begin[1]; k < z.begin[2]; ++k) {
-    const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
-    const float nx = dot1<15u>(n, x);
-    if (nx < lower[k] || nx > upper[k]) return false;
-  }
-  return true;
 #endif
 }
 

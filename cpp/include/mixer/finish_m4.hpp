@@ -21,6 +21,7 @@
 #include "mixer/fp_strict.hpp"
 #include "mixer/result.hpp"
 #include "mixer/state.hpp"
+#include "mixer/types.hpp"
 
 #if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_FP) && (__ARM_FP & 4) && \
     !defined(MIXER_PORTABLE_ONLY)
@@ -32,6 +33,17 @@ namespace mixer {
 
 template <int N, int M>
 inline constexpr bool kFinishM4 = M == 4 && (N == 4 || N == 8);
+
+// The general cycle of a Mixer linking L (linked.hpp) runs finish_m4 (it is the common one:
+// not a clip-only Mixer's, cycle.hpp), which writes state.previous too: y, loaded for the
+// outputs by one vldm, goes there by one more vstm (a copy loop: 16 instructions).
+template <typename L, int N, int M>
+inline constexpr bool kFinishM4Previous =
+#if defined(MIXER_FINISH_M4)
+    !L::only(Algorithm::Clip) && kFinishM4<N, M>;
+#else
+    false;
+#endif
 
 #if defined(MIXER_FINISH_M4)
 // Registers: s0-s3 / s4-s7 the partial sums of the even / odd motors, s10, s11 a motor's
@@ -91,12 +103,14 @@ inline constexpr bool kFinishM4 = M == 4 && (N == 4 || N == 8);
   MIXER_F4_SATURATION_SET(3)
 
 // finish_scalar plus the stopped motors' codes (cycle.hpp's finish_cycle): bounds:
-// PreparedTables::clip_bounds; y, thrust: dim N (the same array when f = 0); stopped: the
-// state's flags; sanitized, demand: dim 4. Writes every field of result but flags.
+// PreparedTables::clip_bounds; y, thrust: dim N (the same array when f = 0); previous: the
+// state's, set to y; stopped: the state's flags; sanitized, demand: dim 4. Writes every
+// field of result but flags.
 template <int N>
 MIXER_INLINE void finish_m4(const float (&effectiveness_columns)[N][4],
                             const float (&bounds)[N][kClipBounds], const float (&y)[N],
-                            const float (&thrust)[N], const bool (&stopped)[N],
+                            float (&previous)[N], const float (&thrust)[N],
+                            const bool (&stopped)[N],
                             const float (&sanitized)[4], const float (&demand)[4],
                             MixResult<N, 4>& result) {
   using R = MixResult<N, 4>;
@@ -111,7 +125,7 @@ MIXER_INLINE void finish_m4(const float (&effectiveness_columns)[N][4],
   constexpr std::uint32_t kTol = __builtin_bit_cast(std::uint32_t, kSaturationTolerance);
 #define MIXER_F4_OPERANDS                                                                 \
   : [eff] "+r"(eff), [bnd] "+r"(bnd), [t] "+r"(t), [y] "+r"(yp), [st] "+r"(st)           \
-  : [res] "r"(&result), [san] "r"(sanitized), [dem] "r"(demand),              \
+  : [res] "r"(&result), [san] "r"(sanitized), [dem] "r"(demand), [prev] "r"(previous), \
     [tlo] "i"(kTol & 0xffffu), [thi] "i"(kTol >> 16), [so0] "i"(0), [so1] "i"(4),         \
     [co0] "i"(offsetof(R, motor_limit)), [co1] "i"(offsetof(R, motor_limit) + 4),         \
     [to] "i"(offsetof(R, thrust)), [ao] "i"(offsetof(R, achieved))                         \
@@ -119,6 +133,7 @@ MIXER_INLINE void finish_m4(const float (&effectiveness_columns)[N][4],
     "s9", "s10", "s11", "s12", "s13", "s14", "s15"
   if constexpr (N == 4) {
     __asm volatile("vldmia %[y], {s8-s11}\n\tvstmia %[res], {s8-s11}\n\t"
+                   "vstmia %[prev], {s8-s11}\n\t"
                    "vldmia %[t], {s12-s15}\n\tadd %[t], %[res], #%c[to]\n\t"
                    "vstmia %[t], {s12-s15}\n\t"
                    MIXER_F4_GROUP(12, 13, 14, 15, 0, 1, 2, 3, MIXER_F4_FIRST, "so0", "co0")
@@ -127,6 +142,7 @@ MIXER_INLINE void finish_m4(const float (&effectiveness_columns)[N][4],
                    MIXER_F4_OPERANDS);
   } else {
     __asm volatile("vldmia %[y], {s8-s15}\n\tvstmia %[res], {s8-s15}\n\t"
+                   "vstmia %[prev], {s8-s15}\n\t"
                    "vldmia %[t], {s12-s19}\n\tadd %[t], %[res], #%c[to]\n\t"
                    "vstmia %[t], {s12-s19}\n\t"
                    MIXER_F4_GROUP(12, 13, 14, 15, 0, 1, 2, 3, MIXER_F4_FIRST, "so0", "co0")

@@ -66,22 +66,21 @@ class Mixer {
     // MIXER_PORTABLE_ONLY: no fast path (tests/test_cpp_fast_paths.py compares them with it).
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
     if constexpr (M == 4 && L::has(Algorithm::Clip)) {
-      // The common cycle (clip, f = 0, no slew, no stopped motor, valid dt) with y kept in
-      // registers (clip_cycle_sse2.hpp), for every rotor count (padding.hpp). Any other
-      // cycle goes to mix_general, out of line, so that this one saves no registers.
-      if (prepared_.plain_clip && is_finite(dt) && dt >= 0.0f && !any_stopped(state.stopped)) {
-        alignas(16) float sanitized[M];
-        alignas(16) float demand[M];
-        const std::uint32_t flags = prepared_.config_flags |
-            sanitize_command(command, prepared_.index.lower, sanitized, demand);
+      // The common cycle (clip, f = 0, no slew, no stopped motor, valid dt, a finite
+      // command) with y kept in registers (clip_cycle_sse2.hpp), for every rotor count
+      // (padding.hpp). Any other cycle goes to mix_general, out of line, so that this one
+      // saves no registers.
+      if (prepared_.plain_clip && valid_step_sse2(dt) && !any_stopped(state.stopped) &&
+          finite_command(command)) {
         if constexpr (kPadding<N>) {  // N % 4 != 0: with inert padding motors (padding.hpp)
           clip_cycle_sse2<N>(prepared_.padded.mix_columns, prepared_.padded.effectiveness_columns,
-                             prepared_.padded.limits, sanitized, demand, state, result);
+                             prepared_.padded.limits, command, prepared_.index.lower,
+                             prepared_.config_flags, state, result);
         } else {
           clip_cycle_sse2(prepared_.mix_columns, prepared_.effectiveness_columns,
-                          prepared_.limits, sanitized, demand, state, result);
+                          prepared_.limits, command, prepared_.index.lower,
+                          prepared_.config_flags, state, result);
         }
-        result.flags = flags;
         return;
       }
     }

@@ -17,6 +17,7 @@
 #include "mixer/cycle_m4.hpp"
 #include "mixer/ensure.hpp"
 #include "mixer/facet_fiber.hpp"
+#include "mixer/facet_inside.hpp"
 #include "mixer/facet_ray.hpp"
 #include "mixer/failover.hpp"
 #include "mixer/feedback.hpp"

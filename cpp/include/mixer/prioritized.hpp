@@ -148,11 +148,9 @@ MIXER_NOINLINE PrioritizedOutput<N> prioritized_mix(
     for (int i = 0; i < N4; ++i) sum[i] += mix_columns[j][i] * demand[j];
     for (int i = N4; i < N; ++i) sum[i] += mix_columns[j][i] * demand[j];
   }
-  int outside = 0;
-  for (int i = 0; i < N4; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
-  for (int i = N4; i < N; ++i) outside += !(sum[i] >= lo[i]) | !(sum[i] <= hi[i]);
-  for (int i = 0; i < N; ++i) out.x[i] = sum[i] > lo[i] ? (sum[i] < hi[i] ? sum[i] : hi[i]) : lo[i];
-  if (outside == 0 || p.rows == 0) return out;
+  const unsigned outside = detail::outside_motors<N>(sum, lo, hi);
+  detail::clamp_motors(sum, lo, hi, out.x);  // the clip output, the LP's fallback
+  if (outside == 0u || p.rows == 0) return out;
   if (square_mix(mix_columns, p, config, demand, lo, hi, out.x)) return out;  // E square
   if (!facet_mix(p, config, demand, lo, hi, kPrioritizedIterationCap, out.x)) {
     detail::lp_prioritized(mix_columns, effectiveness_columns, p, config, demand, lo, hi, out);

@@ -10,6 +10,7 @@
 #include "mixer/clip.hpp"
 #include "mixer/config.hpp"
 #include "mixer/facet_fiber.hpp"
+#include "mixer/facet_inside.hpp"
 #include "mixer/facet_ray.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/least_distance.hpp"
@@ -56,17 +57,15 @@ bool mix_inside(const FacetCycle<N, M>& c, const float (&a)[4], float (&u)[N]) {
     v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
   for (int i = N4; i < N; ++i)
     v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
-  int outside = 0;
-  for (int i = 0; i < N4; ++i) outside += !(v[i] >= c.lo[i]) | !(v[i] <= c.hi[i]);
-  for (int i = N4; i < N; ++i) outside += !(v[i] >= c.lo[i]) | !(v[i] <= c.hi[i]);
   for (int i = 0; i < N; ++i) u[i] = v[i];
-  return outside == 0;
+  return detail::outside_motors<N>(v, c.lo, c.hi) == 0u;
 }
 
-enum class FacetAnswer { Lp, Inside, TieBreak };
+enum class FacetAnswer { Lp, Inside, TieBreak, TieBreakInterior };
 
-// The levels: a*, and u = P a* (Inside: within the limits, the answer; TieBreak: not). Lp: no
-// zero-torque output below T_hi's raise (the LP decides the flag). demand: dim M.
+// The levels: a*, and u = P a* (Inside: within the limits, the answer; TieBreak: not;
+// TieBreakInterior: not, and a* = d inside Z touching no slab, so facet_fiber has no face).
+// Lp: no zero-torque output below T_hi's raise (the LP decides the flag). demand: dim M.
 template <int N, int M>
 FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
                          const float (&demand)[M], float (&a)[4], float (&u)[N]) {
@@ -82,9 +81,11 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   const float att_size = (dr < 0.0f ? -dr : dr) + (dp < 0.0f ? -dp : dp);
   const float demand4[4] = {dr, dp, dy, dt};
   // d in Z: a* = d itself. (A square E has Z = P^-1 of the box: d is not, P d being out.)
-  if (!c.square && dt >= 0.0f && detail::in_zonotope(z, c.lower, c.upper, demand4)) {
+  bool touching = true;
+  if (!c.square && dt >= 0.0f && detail::in_zonotope(z, c.lower, c.upper, demand4, touching)) {
     for (int k = 0; k < 4; ++k) a[k] = demand4[k];
-    return mix_inside(c, a, u) ? FacetAnswer::Inside : FacetAnswer::TieBreak;
+    if (mix_inside(c, a, u)) return FacetAnswer::Inside;
+    return touching ? FacetAnswer::TieBreak : FacetAnswer::TieBreakInterior;
   }
   const int* b = z.begin;  // the classes: with e_yaw, E alone, with e_thrust, with both
   float lo, hi;
@@ -92,21 +93,31 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   float s_att = 1.0f;
   if (att_size > 0.0f) {
     const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size, dy, t_hi};
-    detail::LambdaRange range;
-    detail::facet_interval<0u, kRollPitch, false, true, false>(z, c.lower, c.upper, r, b[0], b[1],
-                                                               range);
-    detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, b[1], b[2],
-                                                              range);
-    detail::facet_interval<0u, kRollPitch, true, false, false>(z, c.lower, c.upper, r, b[2], b[3],
-                                                               range);
-    detail::facet_interval<0u, kRollPitch, false, false, false>(z, c.lower, c.upper, r, b[3],
-                                                                b[4], range);
-    range.read(lo, hi);
-    s_att = clamp_value(hi, 0.0f, 1.0f);
+    // s_att = 1 when d_att itself is in every slab (most saturating demands on hex and octa
+    // frames give up yaw or thrust, not attitude); else the ratios
+    using detail::facet_holds;
+    if (!(facet_holds<kRollPitch, false, true>(z, c.lower, c.upper, r, b[0], b[1]) &&
+          facet_holds<kRollPitch, true, true>(z, c.lower, c.upper, r, b[1], b[2]) &&
+          facet_holds<kRollPitch, true, false>(z, c.lower, c.upper, r, b[2], b[3]) &&
+          facet_holds<kRollPitch, false, false>(z, c.lower, c.upper, r, b[3], b[4]))) {
+      detail::LambdaRange range;
+      detail::facet_interval<0u, kRollPitch, false, true, false>(z, c.lower, c.upper, r, b[0],
+                                                                 b[1], range);
+      detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, b[1],
+                                                                b[2], range);
+      detail::facet_interval<0u, kRollPitch, true, false, false>(z, c.lower, c.upper, r, b[2],
+                                                                 b[3], range);
+      detail::facet_interval<0u, kRollPitch, false, false, false>(z, c.lower, c.upper, r, b[3],
+                                                                  b[4], range);
+      range.read(lo, hi);
+      s_att = clamp_value(hi, 0.0f, 1.0f);
+    }
   }
   const float ar = s_att * dr, ap = s_att * dp;
   const float at_best[4] = {ar, ap, dy, clamp_value(dt, 0.0f, t_hi)};
-  if (mix_inside(c, at_best, u)) return FacetAnswer::Inside;
+  // a point that is d itself needs no mix: P d is outside (facet_mix's caller tested it)
+  const bool attitude_all = z.mix_exact && ar == dr && ap == dp;
+  if (!(attitude_all && at_best[3] == dt) && mix_inside(c, at_best, u)) return FacetAnswer::Inside;
   // Level 2, the yaw reserve: s_yaw up to min(1, R / |d_yaw|) with thrust free.
   float s_yaw_lo = 0.0f;
   if (config.yaw_reserve > 0.0f && yaw_size > 0.0f) {
@@ -135,7 +146,7 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   hi = hi < t_hi ? hi : t_hi;
   const float t = clamp_value(dt, lo, hi > lo ? hi : lo);
   const float yaw_best[4] = {ar, ap, dy, t};
-  if (mix_inside(c, yaw_best, u)) return FacetAnswer::Inside;
+  if (!(attitude_all && t == dt) && mix_inside(c, yaw_best, u)) return FacetAnswer::Inside;
   // Level 4: s_yaw as high as the rest allows.
   float s_yaw = 1.0f;
   if (yaw_size > 0.0f) {
@@ -151,8 +162,9 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   return mix_inside(c, a, u) ? FacetAnswer::Inside : FacetAnswer::TieBreak;
 }
 
-// The closed form's output into x (dim N): a* by facet_levels for the limits lo, hi, then
-// the tie-break from P a*. False (x untouched) when the LP must answer: no closed form
+// The closed form's output into x (dim N) for a demand whose P d is outside the limits
+// (prioritized_mix's first test): a* by facet_levels for the limits lo, hi, then the
+// tie-break from P a*. False (x untouched) when the LP must answer: no closed form
 // for this table or order, or the tie-break's budget or rounding stopped it.
 template <int N, int M>
 MIXER_NOINLINE bool facet_mix(const PrioritizedTables<N, M>& p,
@@ -172,14 +184,15 @@ MIXER_NOINLINE bool facet_mix(const PrioritizedTables<N, M>& p,
   float a[4], u[N];
   const FacetAnswer answer = facet_levels(c, config, demand, a, u);
   if (answer == FacetAnswer::Lp) return false;
-  if (answer == FacetAnswer::TieBreak && p.null_space.k > 0 &&
-      !facet_fiber(z, c.lower, c.upper, a, u, lo, hi, u) &&
+  const bool face = answer == FacetAnswer::TieBreak;
+  if (answer != FacetAnswer::Inside && p.null_space.k > 0 &&
+      !(face && facet_fiber(z, c.lower, c.upper, a, u, lo, hi, u)) &&
       !tiebreak_one_row(p.null_space, u, lo, hi, u)) {
     float target[N];
     for (int i = 0; i < N; ++i) target[i] = u[i];
     if (least_distance_tiebreak(p.null_space, target, lo, hi, u, left) == 0) return false;
   }
-  for (int i = 0; i < N; ++i) x[i] = clamp_value(u[i], lo[i], hi[i]);
+  detail::clamp_motors(u, lo, hi, x);
   return true;
 }
 

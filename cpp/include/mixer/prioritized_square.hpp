@@ -23,9 +23,11 @@ namespace detail {
 
 inline constexpr float kSquareThin = 1e-6f;  // a zero-torque thrust interval at most this wide
 
-// C, the bounds, and the start: every scale at 0 and t at T_0, the least thrust with every
-// group at zero (a row's bound, or 0), which phase 1 would find. size: |d_g| (dim 3).
-// False: no such thrust, or too thin a range of them (the LP decides).
+// C, the bounds, and the start: every scale at 0 and t nonbasic at d_t clamped into
+// [T_0, T_1], the thrusts with every group at zero (and into [0, T_hi]); all motor rows
+// basic. At T_0 itself (0 without idle floors) every motor row sat on its bound, a vertex
+// on which level 1 spent two degenerate pivots per cycle; from inside it spends none.
+// size: |d_g| (dim 3). False: no such thrust, or too thin a range of them (the LP decides).
 template <int N, int M>
 bool square_load(const float (&mix_columns)[M][N], const PrioritizedTables<N, M>& p,
                  const MixerConfig& config, const float (&demand)[M], const float (&lo)[N],
@@ -35,19 +37,20 @@ bool square_load(const float (&mix_columns)[M][N], const PrioritizedTables<N, M>
     const float d = square_abs(demand[j]);
     if (p.offset[j] != kThrustOffset && d > size[p.offset[j]]) size[p.offset[j]] = d;
   }
-  float col[4][N] = {};  // C by column: P's columns are contiguous, so are these (vectorized)
+  constexpr int N4 = N / 4 * 4;  // 4 motors at a time, then the rest: 4-wide even at -O2
+  alignas(16) float col[4][N] = {};  // C by column: P's columns are contiguous, so are these
   for (int r = 0; r < p.rows && r < M; ++r) {
     const int j = p.lp_column[r], g = p.offset[j];
     const bool thrust = g == kThrustOffset;
     if (!thrust && !(size[g] > 0.0f)) continue;
     const float w = thrust ? 1.0f : demand[j] / size[g];
-    for (int i = 0; i < N; ++i) col[g][i] += mix_columns[j][i] * w;
+    for (int i = 0; i < N4; ++i) col[g][i] += mix_columns[j][i] * w;
+    for (int i = N4; i < N; ++i) col[g][i] += mix_columns[j][i] * w;
   }
   for (int i = 0; i < N; ++i) {
     for (int k = 0; k < 4; ++k) s.c[i][k] = s.t[i][k] = col[k][i];  // t: all x nonbasic
   }
   float t0 = 0.0f, t1 = 1e30f;  // the thrusts with every group at zero
-  int at = -1;                  // the row whose bound makes T_0 (-1: t >= 0)
   for (int i = 0; i < N; ++i) {
     const float e = s.c[i][kThrustOffset];
     if (e == 0.0f) {
@@ -55,7 +58,7 @@ bool square_load(const float (&mix_columns)[M][N], const PrioritizedTables<N, M>
       continue;
     }
     const float a = (e > 0.0f ? lo[i] : hi[i]) / e, b = (e > 0.0f ? hi[i] : lo[i]) / e;
-    if (a > t0) t0 = a, at = i;
+    t0 = a > t0 ? a : t0;
     t1 = b < t1 ? b : t1;
   }
   if (!(t1 - t0 > kSquareThin) && !(t1 == t0)) return false;
@@ -64,15 +67,13 @@ bool square_load(const float (&mix_columns)[M][N], const PrioritizedTables<N, M>
   for (int g = 0; g < 3; ++g) s.lb[g] = 0.0f, s.ub[g] = size[g];
   s.lb[kThrustOffset] = 0.0f;
   s.ub[kThrustOffset] = t_hi > t0 ? t_hi : t0;  // T_hi raised to T_0
-  for (int k = 0; k < 4; ++k) s.v[k] = k == kThrustOffset ? t0 : 0.0f, s.non[k] = k;
-  for (int k = 0; k < 4; ++k) s.row_of[k] = -1;
+  const float t_top = t1 < s.ub[kThrustOffset] ? t1 : s.ub[kThrustOffset];
+  const float ts = dt > t_top ? t_top : (dt > t0 ? dt : t0);
+  for (int k = 0; k < 4; ++k) s.v[k] = k == kThrustOffset ? ts : 0.0f, s.non[k] = k;
+  for (int k = 0; k < 4; ++k) s.row_of[k] = -1, s.col_of[k] = k;
   for (int i = 0; i < N; ++i) {
     s.lb[4 + i] = lo[i], s.ub[4 + i] = hi[i], s.head[i] = 4 + i;
-    s.v[4 + i] = s.c[i][kThrustOffset] * t0;
-  }
-  if (at >= 0) {
-    s.v[4 + at] = s.c[at][kThrustOffset] > 0.0f ? lo[at] : hi[at];
-    square_pivot(s, at, kThrustOffset);
+    s.v[4 + i] = s.c[i][kThrustOffset] * ts;
   }
   return true;
 }
@@ -82,13 +83,10 @@ bool square_load(const float (&mix_columns)[M][N], const PrioritizedTables<N, M>
 // fixed already (the yaw reserve's level): nothing to do, only degenerate pivots.
 template <int N>
 bool square_max(SquareLp<N>& s, int g, bool last) {
-  float cost[4];
   if (s.lb[g] == s.ub[g]) return true;
-  bool at_bound = false;
-  for (int k = 0; k < 4 && s.v[g] == s.ub[g]; ++k) at_bound |= s.non[k] == g;
-  if (!at_bound) {
-    if (!square_optimize(s, g, 1.0f, cost) || !square_refresh(s, !last)) return false;
-    if (!last) square_fix(s, g, 1.0f);
+  if (!(s.v[g] == s.ub[g] && s.row_of[g] < 0)) {  // not nonbasic on its bound already
+    if (!square_optimize(s, g, 1.0f) || !square_refresh(s, !last)) return false;
+    if (!last) square_fix(s, g);
   }
   s.lb[g] = s.ub[g] = s.v[g];
   return true;
@@ -97,14 +95,13 @@ bool square_max(SquareLp<N>& s, int g, bool last) {
 // The yaw reserve: sigma_yaw >= min(max, r), r = min(|d_yaw|, R) (s_yaw >= min(1, R/|d_yaw|)).
 template <int N>
 bool square_reserve(SquareLp<N>& s, float r) {
-  float cost[4];
-  if (!square_optimize(s, kScaleYaw, 1.0f, cost) || !square_refresh(s)) return false;
+  if (!square_optimize(s, kScaleYaw, 1.0f) || !square_refresh(s)) return false;
   const float best = s.v[kScaleYaw];
   if (best > r) {
     s.lb[kScaleYaw] = r;
     return true;
   }
-  square_fix(s, kScaleYaw, 1.0f);
+  square_fix(s, kScaleYaw);
   s.lb[kScaleYaw] = s.ub[kScaleYaw] = best;
   return true;
 }
@@ -113,12 +110,11 @@ bool square_reserve(SquareLp<N>& s, float r) {
 template <int N>
 bool square_thrust(SquareLp<N>& s, float dt, bool last) {
   constexpr int t = kThrustOffset;
-  float cost[4];
   const float sense = s.v[t] > dt ? -1.0f : 1.0f;
   if (s.v[t] != dt) {
     (sense < 0.0f ? s.lb[t] : s.ub[t]) = dt;
-    if (!square_optimize(s, t, sense, cost) || !square_refresh(s, !last)) return false;
-    if (!last) square_fix(s, t, sense);
+    if (!square_optimize(s, t, sense) || !square_refresh(s, !last)) return false;
+    if (!last) square_fix(s, t);
   }
   s.lb[t] = s.ub[t] = s.v[t];
   return true;

@@ -3,10 +3,14 @@
 // every one between two bounds (lb = ub: fixed, a stopped rotor's row). The tableau writes
 // each basic variable through the 4 nonbasic ones (N x 4: a pivot is 4 N products), so the
 // whole LP is smaller than the general one's (prioritized.hpp) by the N motor columns.
+// A nonbasic variable may sit between its bounds (t at the start, prioritized_square.hpp):
+// priced both ways, it leaves there only onto a bound or into the basis.
 // Values are refreshed from C after each level (square_refresh.hpp): the tableau's
 // rounding reaches the pricing, never the answer. Dantzig's rule, Bland's after a degenerate step:
 // no cycling on the vertices a stopped rotor or uniform limits make. No heap; capped.
 #pragma once
+
+#include <cmath>
 
 #include "mixer/fp_strict.hpp"
 
@@ -28,11 +32,14 @@ struct SquareLp {
   int head[N];  // the basic variable of each row
   int non[4];   // the nonbasic variable of each column
   int row_of[4];  // the row of each x while basic, else -1
+  int col_of[4];  // the column of each x while nonbasic, else -1
   int left = kSquareIterationCap;
   bool pivoted = false;  // since the last square_refresh (a bound flip leaves t as it is)
 };
 
-inline float square_abs(float a) { return a < 0.0f ? -a : a; }
+// |a| as a sign mask (one instruction): a < 0 ? -a : a must keep -0 and costs a compare
+// and a branch or blend; every use compares sizes, where -0 and 0 are equal.
+inline float square_abs(float a) { return std::fabs(a); }
 
 // The nonbasic of column col enters, the basic of row `row` leaves.
 template <int N>
@@ -51,50 +58,55 @@ void square_pivot(SquareLp<N>& s, int row, int col) {
   const int h = s.head[row], q = s.non[col];
   s.head[row] = q;
   s.non[col] = h;
-  if (h < 4) s.row_of[h] = -1;
-  if (q < 4) s.row_of[q] = row;
+  if (h < 4) s.row_of[h] = -1, s.col_of[h] = col;
+  if (q < 4) s.row_of[q] = row, s.col_of[q] = -1;
 }
 
-// Optimizes sense * v[var] from the current basis; cost: its reduced costs at the optimum.
-// False when the iteration cap struck.
+// Optimizes sense * v[var] (sense = +-1) from the current basis. False when the iteration
+// cap struck.
 template <int N>
-bool square_optimize(SquareLp<N>& s, int var, float sense, float (&cost)[4]) {
+bool square_optimize(SquareLp<N>& s, int var, float sense) {
   bool bland = false;  // Dantzig's rule until a degenerate step, then Bland's
   for (;;) {
     const int at = s.row_of[var];
-    int col = -1;
-    float best = 0.0f;  // |cost[col]|
-    for (int k = 0; k < 4; ++k) {
-      const int w = s.non[k];
-      const float c = at >= 0 ? sense * s.t[at][k] : (w == var ? sense : 0.0f);
-      const float size = square_abs(c);
-      cost[k] = c;
-      if (!(size > kSquarePivot) || !(c > 0.0f ? s.v[w] < s.ub[w] : s.v[w] > s.lb[w])) continue;
-      if (col < 0 || (bland ? w < s.non[col] : size > best)) col = k, best = size;
+    int col = s.col_of[var];  // the entering column: var's own if nonbasic, else -1 (none yet)
+    float dir = sense;        // the entering variable's direction
+    if (at < 0) {             // var nonbasic: its own column is the only reduced cost (sense)
+      if (!(sense > 0.0f ? s.v[var] < s.ub[var] : s.v[var] > s.lb[var])) return true;
+    } else {
+      float best = 0.0f;  // |reduced cost| of col
+      for (int k = 0; k < 4; ++k) {
+        const int w = s.non[k];
+        const float c = sense * s.t[at][k], size = square_abs(c);
+        if (!(size > kSquarePivot) || !(c > 0.0f ? s.v[w] < s.ub[w] : s.v[w] > s.lb[w])) continue;
+        if (col < 0 || (bland ? w < s.non[col] : size > best)) {
+          col = k, best = size, dir = c > 0.0f ? 1.0f : -1.0f;
+        }
+      }
+      if (col < 0) return true;
     }
-    if (col < 0) return true;
     if (--s.left < 0) return false;
     const int q = s.non[col];
-    const float dir = cost[col] > 0.0f ? 1.0f : -1.0f;
     float step = dir > 0.0f ? s.ub[q] - s.v[q] : s.v[q] - s.lb[q];
     int row = -1;
     float pivot = 0.0f;
     for (int b = 0; b < N; ++b) {
-      const float a = s.t[b][col] * dir;
+      const float a = s.t[b][col] * dir, size = square_abs(a);
+      if (size <= kSquarePivot) continue;
       const int h = s.head[b];
-      if (square_abs(a) <= kSquarePivot) continue;
-      float room = a > 0.0f ? (s.ub[h] - s.v[h]) / a : (s.lb[h] - s.v[h]) / a;
+      float room = ((a > 0.0f ? s.ub[h] : s.lb[h]) - s.v[h]) / a;
       room = room > 0.0f ? room : 0.0f;
-      if (room < step || (room == step && row >= 0 && square_abs(a) > pivot)) {
-        step = room, row = b, pivot = square_abs(a);
+      if (room < step || (room == step && row >= 0 && size > pivot)) {
+        step = room, row = b, pivot = size;
       }
     }
     const float move = dir * step;  // dir = +-1: t dir step = t move, exactly
     s.v[q] += move;
     for (int b = 0; b < N; ++b) s.v[s.head[b]] += s.t[b][col] * move;
     bland |= !(step > 0.0f);
-    if (row < 0) {
+    if (row < 0) {  // a bound flip: the basis stays; var itself on its bound: the optimum
       s.v[q] = dir > 0.0f ? s.ub[q] : s.lb[q];
+      if (q == var) return true;
       continue;
     }
     const int h = s.head[row];
@@ -110,12 +122,11 @@ bool square_optimize(SquareLp<N>& s, int var, float sense, float (&cost)[4]) {
 // grows with the row (1e-6 of it on NFX6 with a rotor stopped).
 inline constexpr float kSquareFace = 1e-5f;
 template <int N>
-void square_fix(SquareLp<N>& s, int var, float sense) {
-  float cost[4], largest = 1.0f;  // the reduced costs of sense * v[var], by column
+void square_fix(SquareLp<N>& s, int var) {
   const int at = s.row_of[var];
-  for (int k = 0; k < 4; ++k) {
-    cost[k] = at >= 0 ? sense * s.t[at][k] : (s.non[k] == var ? sense : 0.0f);
-  }
+  if (at < 0) return;  // nonbasic: only its own column costs, and the caller fixes var itself
+  const float(&cost)[4] = s.t[at];  // the reduced costs up to their sign (sense = +-1)
+  float largest = 1.0f;
   for (const float c : cost) largest = square_abs(c) > largest ? square_abs(c) : largest;
   for (int k = 0; k < 4; ++k) {
     const int w = s.non[k];

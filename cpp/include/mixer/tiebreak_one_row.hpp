@@ -8,6 +8,7 @@
 // method. Rows are only added, and the rounds are capped: no cycling.
 #pragma once
 
+#include "mixer/facet_inside.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/least_distance.hpp"
 #include "mixer/null_space.hpp"
@@ -19,46 +20,87 @@ namespace mixer {
 inline constexpr int kGuessRows = 4;
 inline constexpr int kGuessRounds = 3;  // guesses: the violated rows, then those still violated
 
+namespace detail {
+
+// Bits i of the motors with x_i < low_i (below) or x_i > high_i (either), dim N <= 16: the
+// limits a guess adds, in motor order; 4 at a time where SSE2 is (the same comparisons).
+template <int N>
+MIXER_INLINE unsigned violated_motors(const float (&x)[N], const float (&low)[N],
+                                      const float (&high)[N], unsigned& below) {
+  unsigned under = 0u, over = 0u;
+  int i = 0;
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (; i + 4 <= N; i += 4) {
+    const __m128 v = _mm_loadu_ps(x + i);
+    under |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(v, _mm_loadu_ps(low + i)))) << i;
+    over |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(v, _mm_loadu_ps(high + i)))) << i;
+  }
+#endif
+  for (; i < N; ++i) {
+    under |= static_cast<unsigned>(x[i] < low[i]) << i;
+    over |= static_cast<unsigned>(x[i] > high[i]) << i;
+  }
+  below = under;
+  return under | over;
+}
+
+}  // namespace detail
+
 // p: P a* (dim N), in the fiber; lo, hi: the limits. u: the answer when true (else
 // untouched; u may be p).
 template <int N>
 bool tiebreak_one_row(const NullSpace<N>& space, const float (&p)[N], const float (&lo)[N],
                       const float (&hi)[N], float (&u)[N]) {
+  static_assert(N <= 16, "motor bits in one unsigned");
+  constexpr int N4 = N / 4 * 4;  // loops over a multiple of 4, then the rest: 4-wide at -O2
+  alignas(16) float low[N], high[N];  // the limits widened by the QP's own tolerance
+  for (int i = 0; i < N4; ++i) {
+    const float slack = kViolationTolerance * space.row_norm[i];
+    low[i] = lo[i] - slack, high[i] = hi[i] + slack;
+  }
+  for (int i = N4; i < N; ++i) {
+    const float slack = kViolationTolerance * space.row_norm[i];
+    low[i] = lo[i] - slack, high[i] = hi[i] + slack;
+  }
   int rows[kGuessRows], r = 0;
   float bound[kGuessRows];
-  float x[N];
+  alignas(16) float x[N];
   for (int i = 0; i < N; ++i) x[i] = p[i];
   for (int round = 0; round < kGuessRounds; ++round) {
-    const int before = r;
-    for (int i = 0; i < N; ++i) {  // violated beyond the QP's own tolerance, at x
-      const float slack = kViolationTolerance * space.row_norm[i];
-      const bool below = x[i] < lo[i] - slack, above = x[i] > hi[i] + slack;
-      if (!(below || above)) continue;
+    unsigned below = 0u;
+    unsigned violated = detail::violated_motors(x, low, high, below);
+    if (violated == 0u) break;  // x meets every limit
+    for (; violated != 0u; violated &= violated - 1u) {  // in motor order, as a scan would
+      const int i = __builtin_ctz(violated);
       if (r == kGuessRows || r == space.k) return false;
-      rows[r] = i, bound[r++] = below ? lo[i] : hi[i];
+      rows[r] = i, bound[r++] = ((below >> i) & 1u) != 0u ? lo[i] : hi[i];
     }
-    if (r == before) break;  // x meets every limit
     float m[kGuessRows][kGuessRows], rhs[kGuessRows], beta[kGuessRows];
     for (int a = 0; a < r; ++a) {
       for (int b = 0; b < r; ++b) m[a][b] = space.projector[rows[a]][rows[b]];
       rhs[a] = bound[a] - p[rows[a]];
     }
-    if (!detail::solve_small(m, rhs, r, beta)) return false;
-    for (int i = 0; i < N; ++i) x[i] = p[i];
+    const bool solved = r == 1   ? detail::solve_rows<1>(m, rhs, beta)  // the usual guesses
+                        : r == 2 ? detail::solve_rows<2>(m, rhs, beta)
+                                 : detail::solve_small(m, rhs, r, beta);
+    if (!solved) return false;
     for (int a = 0; a < r; ++a) {
       const bool upper = bound[a] == hi[rows[a]] && bound[a] != lo[rows[a]];
       if (upper ? beta[a] > 0.0f : beta[a] < 0.0f) return false;  // that row would leave
-      for (int i = 0; i < N; ++i) x[i] += beta[a] * space.projector[rows[a]][i];
     }
-    if (round + 1 == kGuessRounds) {
-      for (int i = 0; i < N; ++i) {
-        const float slack = kViolationTolerance * space.row_norm[i];
-        if (!(x[i] >= lo[i] - slack && x[i] <= hi[i] + slack)) return false;
-      }
+    for (int i = 0; i < N; ++i) x[i] = p[i];
+    for (int a = 0; a < r; ++a) {
+      const float(&row)[N] = space.projector[rows[a]];
+      const float b = beta[a];
+      for (int i = 0; i < N4; ++i) x[i] += b * row[i];
+      for (int i = N4; i < N; ++i) x[i] += b * row[i];
+    }
+    for (int i = 0; i < N && round + 1 == kGuessRounds; ++i) {
+      if (!(x[i] >= low[i] && x[i] <= high[i])) return false;  // (a NaN too)
     }
   }
   if (r == 0) return false;
-  for (int i = 0; i < N; ++i) u[i] = x[i] > lo[i] ? (x[i] < hi[i] ? x[i] : hi[i]) : lo[i];
+  detail::clamp_motors(x, lo, hi, u);
   return true;
 }
 

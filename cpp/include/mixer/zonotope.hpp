@@ -9,6 +9,8 @@
 // normals valid: the slabs of its subsets become redundant, none is missing.
 #pragma once
 
+#include <cstdint>
+
 #include "mixer/fp_strict.hpp"
 #include "mixer/square_root.hpp"
 #include "mixer/tables.hpp"
@@ -24,6 +26,8 @@ inline constexpr float kSameNormal = 1e-6f;       // a normal already held (per 
 // |n.E_i| below: motor i lies in the slab's face, its term exactly 0 (not a rounding residue
 // that would give a face of zero width a width, and a ray along it a step)
 inline constexpr float kInSlabFace = 1e-6f;
+inline constexpr float kInFace = 1e-4f;   // |n.E_i| below: motor i lies in the face, free
+inline constexpr float kOffFace = 1e-2f;  // |n.E_i| above: held at a limit (between: unclear)
 
 // Normals: three motors, two motors and e_yaw, two and e_thrust, one and both; each class
 // padded with zero normals (they bound nothing) to a multiple of 4, for 4-wide loops.
@@ -49,6 +53,9 @@ struct ZonotopeFacets {
   // n_k . E_i (0 below kInSlabFace), by motor: the support function's terms, so a failed
   // rotor's bounds and the tie-break's held motors need no dot product per cycle
   alignas(16) float term[N][K] = {};
+  // per slab, bit i: n.E_i >= kOffFace (pos), <= -kOffFace (neg), |n.E_i| within (kInFace,
+  // kOffFace) (unclear): what a touched face holds at hi, at lo (or the reverse), or cannot
+  std::uint16_t pos[K] = {}, neg[K] = {}, unclear[K] = {};  // place (facet_fiber.hpp)
   float lo[N] = {};       // the limits the bounds are for
   float hi[N] = {};
   float t0_lo = 0.0f;     // the thrusts with roll = pitch = yaw = 0: [t0_lo, t0_hi]
@@ -63,6 +70,8 @@ struct ZonotopeFacets {
   int begin[5] = {};      // multiples of 4
   int column[4] = {-1, -1, -1, -1};  // table column of roll, pitch, yaw, thrust
   bool ready = false;     // a flat rank-4 table with N <= kMaxFacetRotors
+  // roll, pitch, yaw, thrust in table order, P zero on other axes: P d over the table's
+  bool mix_exact = false;  // columns (prioritized_mix's test) is mix's sum, bit for bit
 };
 
 namespace detail {
@@ -119,10 +128,11 @@ void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_column
     z.lower[k] = z.upper[k] = 0.0f;
     z.yaw_pos[k] = z.yaw_neg[k] = z.thrust_pos[k] = z.thrust_neg[k] = 0.0f;
     for (int i = 0; i < N; ++i) z.term[i][k] = 0.0f;
+    z.pos[k] = z.neg[k] = z.unclear[k] = 0u;
   }
   for (int& b : z.begin) b = 0;
   for (int& c : z.column) c = -1;
-  z.ready = false;
+  z.ready = z.mix_exact = false;
   const Axis order[4] = {Axis::Roll, Axis::Pitch, Axis::Yaw, Axis::Thrust};
   bool flat = N >= 3 && N <= kMaxFacetRotors;
   for (int j = 0; j < M; ++j) {
@@ -135,6 +145,11 @@ void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_column
   if (!flat) return;
   for (int k = 0; k < 4; ++k)
     for (int i = 0; i < N; ++i) z.mix[k][i] = mix_columns[z.column[k]][i];
+  bool exact = z.column[0] < z.column[1] && z.column[1] < z.column[2] && z.column[2] < z.column[3];
+  for (int j = 0; j < M; ++j) {
+    const bool own = j == z.column[0] || j == z.column[1] || j == z.column[2] || j == z.column[3];
+    for (int i = 0; i < N && !own; ++i) exact &= mix_columns[j][i] == 0.0f;
+  }
   float unit[N][4];  // directions only: the normals do not depend on the lengths
   for (int i = 0; i < N; ++i) {
     float norm = 0.0f;
@@ -162,6 +177,10 @@ void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_column
       const float c = z.n[0][k] * z.g[i][0] + z.n[1][k] * z.g[i][1] + z.n[2][k] * z.g[i][2] +
                       z.n[3][k] * z.g[i][3];
       z.term[i][k] = c < kInSlabFace && c > -kInSlabFace ? 0.0f : c;
+      const float size = z.term[i][k] < 0.0f ? -z.term[i][k] : z.term[i][k];
+      const auto bit = static_cast<std::uint16_t>(1u << i);
+      if (size > kInFace && size < kOffFace) z.unclear[k] |= bit;
+      if (size >= kOffFace) (z.term[i][k] > 0.0f ? z.pos[k] : z.neg[k]) |= bit;
     }
     z.yaw_pos[k] = z.n[2][k] > 0.0f ? z.n[2][k] : 0.0f;
     z.yaw_neg[k] = z.n[2][k] < 0.0f ? z.n[2][k] : 0.0f;
@@ -174,7 +193,7 @@ void make_zonotope_facets(const float (&columns)[N][M], const float (&mix_column
   bool crossed = false;
   for (int k = z.begin[1]; k < z.begin[2]; ++k)
     for (int i = 0; i < N; ++i) crossed |= z.term[i][k] != 0.0f;
-  z.ready = crossed;
+  z.ready = crossed, z.mix_exact = crossed && exact;
 }
 
 MIXER_FP_STRICT_END

@@ -1,0 +1,145 @@
+// Point tests of the prioritized allocator's closed form (prioritized_facets.hpp): a point
+// inside Z (the demand's own test), a scale level's ray reaching lambda = 1 with no ratio
+// taken, and the motor-wise tests and clamp of the tie-break, 4 motors at a time. SSE2 and
+// portable loops equal bit for bit (the same comparisons and operations in the same order).
+#pragma once
+
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+#include <emmintrin.h>
+#endif
+
+#include "mixer/clip.hpp"
+#include "mixer/facet_ray.hpp"
+#include "mixer/fp_strict.hpp"
+#include "mixer/vectors.hpp"
+#include "mixer/zonotope.hpp"
+
+MIXER_FP_STRICT_BEGIN
+namespace mixer {
+namespace detail {
+
+// x = clamp_value(v, lo, hi) per motor (dim N; x may be v): max, then min, as maxps and
+// minps round and order them (a NaN becomes lo), so the SSE2 loop equals the scalar one.
+template <int N>
+MIXER_INLINE void clamp_motors(const float (&v)[N], const float (&lo)[N], const float (&hi)[N],
+                               float (&x)[N]) {
+  int i = 0;
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (; i + 4 <= N; i += 4) {
+    const __m128 raised = _mm_max_ps(_mm_loadu_ps(v + i), _mm_loadu_ps(lo + i));
+    _mm_storeu_ps(x + i, _mm_min_ps(raised, _mm_loadu_ps(hi + i)));
+  }
+#endif
+  for (; i < N; ++i) x[i] = clamp_value(v[i], lo[i], hi[i]);
+}
+
+// Bit i set when v_i is not within [lo_i, hi_i] (a NaN v_i too; dim N <= 16), 4 at a time
+// where SSE2 is (cmpnge and cmpnle: the negated comparisons, as !(v >= lo) | !(v <= hi)).
+template <int N>
+MIXER_INLINE unsigned outside_motors(const float* v, const float (&lo)[N], const float (&hi)[N]) {
+  unsigned outside = 0u;
+  int i = 0;
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (; i + 4 <= N; i += 4) {
+    const __m128 x = _mm_loadu_ps(v + i);
+    const __m128 out = _mm_or_ps(_mm_cmpnge_ps(x, _mm_loadu_ps(lo + i)),
+                                 _mm_cmpnle_ps(x, _mm_loadu_ps(hi + i)));
+    outside |= static_cast<unsigned>(_mm_movemask_ps(out)) << i;
+  }
+#endif
+  for (; i < N; ++i) outside |= static_cast<unsigned>(!(v[i] >= lo[i]) | !(v[i] <= hi[i])) << i;
+  return outside;
+}
+
+// Bit i set when lo_i = hi_i (a stopped motor; dim N <= 16), 4 at a time where SSE2 is.
+template <int N>
+MIXER_INLINE unsigned equal_motors(const float (&lo)[N], const float (&hi)[N]) {
+  unsigned equal = 0u;
+  int i = 0;
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (; i + 4 <= N; i += 4) {
+    const __m128 same = _mm_cmpeq_ps(_mm_loadu_ps(lo + i), _mm_loadu_ps(hi + i));
+    equal |= static_cast<unsigned>(_mm_movemask_ps(same)) << i;
+  }
+#endif
+  for (; i < N; ++i) equal |= static_cast<unsigned>(lo[i] == hi[i]) << i;
+  return equal;
+}
+
+// True when lambda = 1 is in the level's interval by slabs [from, to) of one class: x = f + v
+// inside every slab, the bounds widened as facet_interval widens them (f = 0, kF = 0: the
+// scale levels' first test, the common saturated case, with no ratio taken; a slab that
+// does not bound counts as well, so a false only sends the level to facet_interval).
+template <unsigned kV, bool kYaw, bool kThrust, int N>
+MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
+                              const FacetRay& r, int from, int to) {
+  const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as facet_interval
+  const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  const __m128 yaw = _mm_set1_ps(r.yaw), th = _mm_set1_ps(r.t_hi);
+  __m128 out = _mm_setzero_ps();
+  for (int k = from; k < to; k += 4) {
+    const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
+                         _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
+    __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+    if constexpr (kYaw) {
+      l = _mm_sub_ps(l, _mm_mul_ps(yaw, _mm_load_ps(widen_lo + k)));
+      h = _mm_sub_ps(h, _mm_mul_ps(yaw, _mm_load_ps(widen_hi + k)));
+    }
+    if constexpr (kThrust) {
+      l = _mm_sub_ps(l, _mm_mul_ps(th, _mm_load_ps(&z.thrust_pos[k])));
+      h = _mm_sub_ps(h, _mm_mul_ps(th, _mm_load_ps(&z.thrust_neg[k])));
+    }
+    const __m128 nv = dot4<kV>(n, r.v);
+    out = _mm_or_ps(out, _mm_or_ps(_mm_cmplt_ps(nv, l), _mm_cmpgt_ps(nv, h)));
+  }
+  return _mm_movemask_ps(out) == 0;
+#else
+  for (int k = from; k < to; ++k) {
+    const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
+    float l = lower[k], h = upper[k];
+    if constexpr (kYaw) l = l - r.yaw * widen_lo[k], h = h - r.yaw * widen_hi[k];
+    if constexpr (kThrust) l = l - r.t_hi * z.thrust_pos[k], h = h - r.t_hi * z.thrust_neg[k];
+    const float nv = dot1<kV>(n, r.v);
+    if (nv < l || nv > h) return false;
+  }
+  return true;
+#endif
+}
+
+// True when x (roll, pitch, yaw, thrust) lies in every slab of E alone: in Z. A saturating
+// demand is usually out of several slabs: the first group of 4 that holds one ends it.
+// touching: x within kTouching of one bound of a slab (facet_fiber.hpp's touched_slabs, the
+// same test): false, x is inside Z and the tie-break has no face to read.
+template <int N>
+bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
+                 const float (&x)[4], bool& touching) {
+  int one = 0;
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  const __m128 tol = _mm_set1_ps(kTouching);
+  for (int k = z.begin[1]; k < z.begin[2]; k += 4) {
+    const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
+                         _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
+    const __m128 nx = dot4<15u>(n, x);
+    const __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+    const __m128 out = _mm_or_ps(_mm_cmplt_ps(nx, l), _mm_cmpgt_ps(nx, h));
+    if (_mm_movemask_ps(out) != 0) return false;
+    one |= _mm_movemask_ps(_mm_xor_ps(_mm_cmple_ps(_mm_sub_ps(h, nx), tol),
+                                      _mm_cmple_ps(_mm_sub_ps(nx, l), tol)));
+  }
+#else
+  for (int k = z.begin[1]; k < z.begin[2]; ++k) {
+    const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
+    const float nx = dot1<15u>(n, x);
+    if (nx < lower[k] || nx > upper[k]) return false;
+    one |= (upper[k] - nx <= kTouching) != (nx - lower[k] <= kTouching);
+  }
+#endif
+  touching = one != 0;
+  return true;
+}
+
+}  // namespace detail
+
+MIXER_FP_STRICT_END
+}  // namespace mixer
