@@ -67,32 +67,25 @@ MIXER_INLINE unsigned equal_motors(const float (&lo)[N], const float (&hi)[N]) {
 }
 
 // True when lambda = 1 is in the level's interval by slabs [from, to) of one class: x = f + v
-// inside every slab, the bounds widened as facet_interval widens them (f = 0, kF = 0: the
-// scale levels' first test, the common saturated case, with no ratio taken; a slab that
-// does not bound counts as well, so a false only sends the level to facet_interval).
+// inside every slab, the bounds widened as facet_interval widens them (f = 0, kF = 0: level
+// 1's first test, the common saturated case, with no ratio taken); else miss = the slab it
+// failed at (portable loop only: SSE2 reads the class whole). A slab that does not bound is
+// tested as well: a false only sends the level to the ratios (attitude_scale).
 template <unsigned kV, bool kYaw, bool kThrust, int N>
 MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                              const FacetRay& r, int from, int to) {
+                              const FacetRay& r, int from, int to, int& miss) {
   const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as facet_interval
   const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
   const __m128 yaw = _mm_set1_ps(r.yaw), th = _mm_set1_ps(r.t_hi);
   __m128 out = _mm_setzero_ps();
   for (int k = from; k < to; k += 4) {
-    const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
-                         _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
-    __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
-    if constexpr (kYaw) {
-      l = _mm_sub_ps(l, _mm_mul_ps(yaw, _mm_load_ps(widen_lo + k)));
-      h = _mm_sub_ps(h, _mm_mul_ps(yaw, _mm_load_ps(widen_hi + k)));
-    }
-    if constexpr (kThrust) {
-      l = _mm_sub_ps(l, _mm_mul_ps(th, _mm_load_ps(&z.thrust_pos[k])));
-      h = _mm_sub_ps(h, _mm_mul_ps(th, _mm_load_ps(&z.thrust_neg[k])));
-    }
+    __m128 n[4], l, h;
+    widened_slabs4<kYaw, kThrust>(z, lower, upper, widen_lo, widen_hi, yaw, th, k, n, l, h);
     const __m128 nv = dot4<kV>(n, r.v);
     out = _mm_or_ps(out, _mm_or_ps(_mm_cmplt_ps(nv, l), _mm_cmpgt_ps(nv, h)));
   }
+  static_cast<void>(miss);
   return _mm_movemask_ps(out) == 0;
 #else
   for (int k = from; k < to; ++k) {
@@ -101,10 +94,52 @@ MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, co
     if constexpr (kYaw) l = l - r.yaw * widen_lo[k], h = h - r.yaw * widen_hi[k];
     if constexpr (kThrust) l = l - r.t_hi * z.thrust_pos[k], h = h - r.t_hi * z.thrust_neg[k];
     const float nv = dot1<kV>(n, r.v);
-    if (nv < l || nv > h) return false;
+    if (nv < l || nv > h) return miss = k, false;
   }
   return true;
 #endif
+}
+
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+inline constexpr bool kMissTold = false;  // facet_holds reads a class whole, 4 at a time
+#else
+inline constexpr bool kMissTold = true;
+#endif
+
+// The least ratio of level 1's ray r (f = 0, v = d_att) over the slabs from `from` on.
+template <int N>
+MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const float* lower,
+                                  const float* upper, const FacetRay& r, int from) {
+  const int* b = z.begin;  // the classes: with e_yaw, E alone, with e_thrust, with both
+  const auto at = [from](int start) { return kMissTold && from > start ? from : start; };
+  LambdaRange range;
+  facet_interval<0u, kRollPitch, false, true, false>(z, lower, upper, r, at(b[0]), b[1], range);
+  facet_interval<0u, kRollPitch, true, true, false>(z, lower, upper, r, at(b[1]), b[2], range);
+  facet_interval<0u, kRollPitch, true, false, false>(z, lower, upper, r, at(b[2]), b[3], range);
+  facet_interval<0u, kRollPitch, false, false, false>(z, lower, upper, r, at(b[3]), b[4], range);
+  float lo, hi;
+  range.read(lo, hi);
+  return hi;
+}
+
+// Level 1's s_att (prioritized_facets.hpp): 1 when d_att holds in every slab; else the
+// least ratio, read from the first slab not seen to hold on. A slab that held (n.v <= h
+// for n.v > 0, and so for < 0) has h fl(1/n.v) >= 1 - 2^-24 as rounded, so a least ratio
+// below that is every slab's; at or above it (one rounding to within an ulp of 1) all are
+// read, as the ratios alone would: bit for bit the same s_att.
+template <int N>
+MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const float* lower,
+                                  const float* upper, const FacetRay& r) {
+  const int* b = z.begin;
+  int k = b[0];  // the first slab not seen to hold
+  if (facet_holds<kRollPitch, false, true>(z, lower, upper, r, b[0], b[1], k) &&
+      facet_holds<kRollPitch, true, true>(z, lower, upper, r, b[1], b[2], k) &&
+      facet_holds<kRollPitch, true, false>(z, lower, upper, r, b[2], b[3], k) &&
+      facet_holds<kRollPitch, false, false>(z, lower, upper, r, b[3], b[4], k))
+    return 1.0f;
+  float hi = attitude_ratio(z, lower, upper, r, k);
+  if (kMissTold && !(hi < 0.99999994f) && k != b[0]) hi = attitude_ratio(z, lower, upper, r, b[0]);
+  return clamp_value(hi, 0.0f, 1.0f);
 }
 
 // True when x (roll, pitch, yaw, thrust) lies in every slab of E alone: in Z. A saturating

@@ -85,6 +85,27 @@ MIXER_INLINE float dot1(const float (&n)[4], const float (&w)[4], float sum = 0.
   }
 }
 
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+// Slabs [k, k + 4): their normals n and bounds [l, h] widened by the free segments (-n_yaw y
+// over the yaw one, -n_t t over [0, t_hi]): what facet_interval and facet_holds both read.
+template <bool kYaw, bool kThrust, int N>
+MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const float* lower,
+                                 const float* upper, const float* widen_lo,
+                                 const float* widen_hi, __m128 yaw, __m128 th, int k,
+                                 __m128 (&n)[4], __m128& l, __m128& h) {
+  for (int j = 0; j < 4; ++j) n[j] = _mm_load_ps(&z.n[j][k]);
+  l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+  if constexpr (kYaw) {
+    l = _mm_sub_ps(l, _mm_mul_ps(yaw, _mm_load_ps(widen_lo + k)));
+    h = _mm_sub_ps(h, _mm_mul_ps(yaw, _mm_load_ps(widen_hi + k)));
+  }
+  if constexpr (kThrust) {
+    l = _mm_sub_ps(l, _mm_mul_ps(th, _mm_load_ps(&z.thrust_pos[k])));
+    h = _mm_sub_ps(h, _mm_mul_ps(th, _mm_load_ps(&z.thrust_neg[k])));
+  }
+}
+#endif
+
 // [lambda_lo, lambda_hi] narrowed to the lambdas whose x lies in every slab of normals
 // [from, to) (a multiple of 4 of them, one class of zonotope.hpp). Per slab: the bounds
 // widened by the free segments (-n_yaw y over the yaw one, -n_t t over [0, t_hi]), then
@@ -107,17 +128,8 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
   const __m128 far_lo = _mm_set1_ps(-3.0e38f), far_hi = _mm_set1_ps(3.0e38f);
   __m128 lam_lo = range.lo, lam_hi = range.hi;
   for (int k = from; k < to; k += 4) {
-    const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
-                         _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
-    __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
-    if constexpr (kYaw) {
-      l = _mm_sub_ps(l, _mm_mul_ps(yaw, _mm_load_ps(widen_lo + k)));
-      h = _mm_sub_ps(h, _mm_mul_ps(yaw, _mm_load_ps(widen_hi + k)));
-    }
-    if constexpr (kThrust) {
-      l = _mm_sub_ps(l, _mm_mul_ps(th, _mm_load_ps(&z.thrust_pos[k])));
-      h = _mm_sub_ps(h, _mm_mul_ps(th, _mm_load_ps(&z.thrust_neg[k])));
-    }
+    __m128 n[4], l, h;
+    widened_slabs4<kYaw, kThrust>(z, lower, upper, widen_lo, widen_hi, yaw, th, k, n, l, h);
     if constexpr (kF != 0u) {
       const __m128 nf = dot4<kF>(n, r.f);
       l = _mm_sub_ps(l, nf);

@@ -95,23 +95,7 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
     const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size, dy, t_hi};
     // s_att = 1 when d_att itself is in every slab (most saturating demands on hex and octa
     // frames give up yaw or thrust, not attitude); else the ratios
-    using detail::facet_holds;
-    if (!(facet_holds<kRollPitch, false, true>(z, c.lower, c.upper, r, b[0], b[1]) &&
-          facet_holds<kRollPitch, true, true>(z, c.lower, c.upper, r, b[1], b[2]) &&
-          facet_holds<kRollPitch, true, false>(z, c.lower, c.upper, r, b[2], b[3]) &&
-          facet_holds<kRollPitch, false, false>(z, c.lower, c.upper, r, b[3], b[4]))) {
-      detail::LambdaRange range;
-      detail::facet_interval<0u, kRollPitch, false, true, false>(z, c.lower, c.upper, r, b[0],
-                                                                 b[1], range);
-      detail::facet_interval<0u, kRollPitch, true, true, false>(z, c.lower, c.upper, r, b[1],
-                                                                b[2], range);
-      detail::facet_interval<0u, kRollPitch, true, false, false>(z, c.lower, c.upper, r, b[2],
-                                                                 b[3], range);
-      detail::facet_interval<0u, kRollPitch, false, false, false>(z, c.lower, c.upper, r, b[3],
-                                                                  b[4], range);
-      range.read(lo, hi);
-      s_att = clamp_value(hi, 0.0f, 1.0f);
-    }
+    s_att = detail::attitude_scale(z, c.lower, c.upper, r);
   }
   const float ar = s_att * dr, ap = s_att * dp;
   const float at_best[4] = {ar, ap, dy, clamp_value(dt, 0.0f, t_hi)};
