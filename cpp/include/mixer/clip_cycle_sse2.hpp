@@ -21,6 +21,7 @@
 #include "mixer/fp_strict.hpp"
 #include "mixer/output_stage.hpp"
 #include "mixer/result.hpp"
+#include "mixer/sanitize.hpp"
 #include "mixer/state.hpp"
 #include "mixer/vectors.hpp"
 
@@ -52,9 +53,7 @@ MIXER_INLINE __m128 broadcast_lane(__m128 v) {
 // demand needs no mask; a non-finite entry (rare) goes through the portable cycle.
 MIXER_INLINE bool finite_command(const float (&command)[4]) {
   const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(command));
-  const __m128i exponent = _mm_set1_epi32(0x7f800000);
-  const __m128i non_finite = _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent);
-  return _mm_movemask_ps(_mm_castsi128_ps(non_finite)) == 0;
+  return _mm_movemask_ps(_mm_castsi128_ps(non_finite_lanes(bits))) == 0;
 }
 
 // dt finite and >= 0 (-0 included), on its bits: two integer compares, the first enough for
@@ -84,9 +83,9 @@ MIXER_INLINE void clip_cycle_sse2(const float (&mix_columns)[4][P],
   // At least one slot: an explicit instantiation compiles this for any N (never called
   // unless P % 4 == 0), and a zero-size array is ill-formed.
   constexpr int kSlots = kBlocks > 0 ? kBlocks : 1;
-  // sanitize_command's clamp (its SSE2 form: max then min) of the finite command s.
+  // sanitize_command's clamp of the finite command s (sanitize.hpp: the same function).
   const __m128 s = _mm_loadu_ps(command);
-  const __m128 d = _mm_min_ps(_mm_max_ps(s, _mm_loadu_ps(lower)), _mm_set1_ps(1.0f));
+  const __m128 d = clamp_to_range(s, lower);
   const __m128 d0 = broadcast_lane<0>(d);
   const __m128 d1 = broadcast_lane<1>(d);
   const __m128 d2 = broadcast_lane<2>(d);

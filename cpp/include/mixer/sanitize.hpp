@@ -15,6 +15,19 @@
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
+#if defined(__SSE2__)
+// The lanes of a command's bits (dim 4) whose exponent is all ones: its non-finite entries.
+MIXER_INLINE __m128i non_finite_lanes(__m128i bits) {
+  const __m128i exponent = _mm_set1_epi32(0x7f800000);
+  return _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent);
+}
+
+// s clamped to its ranges [lower, 1], max then min (the demand of a clean command).
+MIXER_INLINE __m128 clamp_to_range(__m128 s, const float (&lower)[4]) {
+  return _mm_min_ps(_mm_max_ps(s, _mm_loadu_ps(lower)), _mm_set1_ps(1.0f));
+}
+#endif
+
 // command, sanitized, demand: dim M, command units; lower: dim M, range lower ends (-1 or 0).
 // sanitized keeps out-of-range values (saturation feedback needs them, section 5).
 template <int M>
@@ -28,12 +41,10 @@ MIXER_INLINE std::uint32_t sanitize_command(const float (&command)[M], const flo
     // flag from one movmskps (GCC's vectorized loop ORs the lanes with shifts and uses a
     // compare-and-blend for the min).
     const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(command));
-    const __m128i exponent = _mm_set1_epi32(0x7f800000);
-    const __m128i non_finite = _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent);
+    const __m128i non_finite = non_finite_lanes(bits);
     const __m128 clean = _mm_castsi128_ps(_mm_andnot_si128(non_finite, bits));
     _mm_storeu_ps(sanitized, clean);
-    const __m128 raised = _mm_max_ps(clean, _mm_loadu_ps(lower));
-    _mm_storeu_ps(demand, _mm_min_ps(raised, _mm_set1_ps(1.0f)));
+    _mm_storeu_ps(demand, clamp_to_range(clean, lower));
     return _mm_movemask_ps(_mm_castsi128_ps(non_finite)) != 0 ? kFlagInputInvalid : 0u;
   }
 #endif
