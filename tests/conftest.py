@@ -1,7 +1,9 @@
-"""Shared fixtures: paths to the repository's data and a writer for airframe files."""
+"""Shared fixtures: paths to the repository's data and a writer for airframe files; the
+C++ builds of the selected tests started as soon as they are collected (shared_builds)."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -10,6 +12,8 @@ from typing import Any
 import numpy as np
 import pytest
 from hypothesis import settings
+
+import shared_builds
 
 REPO = Path(__file__).resolve().parents[1]
 AIRFRAMES = REPO / "airframes"
@@ -53,3 +57,25 @@ def write_airframe(tmp_path: Path) -> Callable[[str, str], Path]:
 settings.register_profile("ci", derandomize=True, print_blob=True)
 if os.environ.get("CI"):
     settings.load_profile("ci")
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """Start the C++ builds of the selected tests now (tests/shared_builds.py): they compile
+    on the cores the Python-only tests leave idle, and each test waits for its own."""
+    shared_builds.start_session(session.config._tmp_path_factory.mktemp("builds"))
+    if session.config.option.collectonly:
+        return
+    selected: dict[Any, set[str]] = {}
+    for item in session.items:
+        module = getattr(item, "module", None)
+        if module is not None and hasattr(module, "prebuild"):
+            selected.setdefault(module, set()).add(item.name)
+    for module, names in selected.items():
+        # a prebuild that fails leaves the build to its test, which reports what failed
+        with contextlib.suppress(Exception):
+            module.prebuild(names)
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    shared_builds.end_session()

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
+import shared_builds
 from mixer_py import _core
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -30,12 +31,19 @@ AXES = ("roll", "pitch", "yaw", "fx", "fy", "thrust")
 Floats = NDArray[np.float32]
 
 
+COMMAND = [shutil.which("g++") or "g++", *FLAGS, "-I", str(ROOT / "cpp" / "include"),
+           "-I", "/usr/include/eigen3", str(SOURCE), WRAP]  # fmt: skip
+
+
+def prebuild(names: set[str]) -> None:
+    """Start the build the selected tests will ask for (tests/conftest.py)."""
+    if names - {"test_the_binding_limit_is_the_headers"}:
+        shared_builds.start(COMMAND, "test_mixer_no_heap")
+
+
 @pytest.fixture(scope="module")
-def program(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    exe = tmp_path_factory.mktemp("no_heap") / "test_mixer_no_heap"
-    command = [shutil.which("g++") or "g++", *FLAGS, "-I", str(ROOT / "cpp" / "include")]
-    command += ["-I", "/usr/include/eigen3", str(SOURCE), "-o", str(exe), WRAP]
-    result = subprocess.run(command, capture_output=True, text=True, check=False)
+def program() -> Path:
+    result, exe = shared_builds.build(COMMAND, "test_mixer_no_heap")
     assert result.returncode == 0, result.stderr
     return exe
 

@@ -29,6 +29,20 @@ FORBIDDEN = re.compile(
     r"__assert_func|abort|printf|fprintf|puts|sqrtf|sqrt|__cxa_\w+|__gxx_personality_v0|"
     r"_ZTI\w+|__aeabi_d\w+|__aeabi_f2d|__aeabi_d2f|_Unwind_\w+)$"
 )
+# The Mixer's set-up (nm -C names): constexpr, run by the compiler for the images' constexpr
+# Mixers (firmware/src/mix_vectors.cpp), so no image links it, the prioritized one's neither.
+SET_UP = re.compile(
+    r"mixer::(make_prioritized_tables|make_zonotope_facets|make_null_space|make_crash_basis|"
+    r"set_zonotope_limits|set_prioritized_limits|zonotope_bounds|check_tables|prepare_tables|"
+    r"prepare_config|validate_config|detail::(normal_to|add_normal|orthogonalize))\b|"
+    r"mixer::Mixer<[^>]*>::(Mixer|set_config)\("
+)
+
+
+def set_up_symbols(elf: Path) -> list[str]:
+    nm = subprocess.run(["arm-none-eabi-nm", "-C", str(elf)], capture_output=True, text=True,
+                        check=True).stdout  # fmt: skip
+    return [line for line in nm.splitlines() if SET_UP.search(line)]
 
 
 def generated(tmp: Path, name: str) -> Path:
@@ -84,8 +98,10 @@ def hashes(output: str) -> dict[str, str]:
 
 @pytest.mark.parametrize("name", AIRFRAME_NAMES)
 def test_the_target_mixes_bit_for_bit_like_the_host(name, tmp_path):
-    target = run_target(build_target(tmp_path, name))
+    elf = build_target(tmp_path, name)
+    target = run_target(elf)
     assert target == run_host(tmp_path, name)
+    assert set_up_symbols(elf) == []  # every case's Mixer built at compile time
 
 
 @pytest.mark.parametrize("name", ["hex_x", "coax_x8", "reversible_quad"])
@@ -135,6 +151,29 @@ def test_a_one_algorithm_image_links_it_alone_with_its_mixers_in_flash(tmp_path)
     assert "Px4Column" not in symbols_of["Clip"] and "Px4Column" in symbols_of["Px4"]
     assert "desaturate" not in symbols_of["Clip"]
     assert all("prioritized_mix" not in nm for nm in symbols_of.values())
+
+
+@pytest.mark.parametrize("name", ["octa_x", "nfx6"])
+def test_the_prioritized_image_holds_its_mixer_in_flash_and_no_set_up(name, tmp_path):
+    # Mixer<N, M, Algorithm::Prioritized> built at compile time: its tables (null space,
+    # crash basis and, for octa_x, the closed form's slabs; nfx6 has none) are .rodata, the
+    # image links none of the functions that build them (SET_UP), and it mixes as the
+    # host's run-time build does (which links every algorithm).
+    elf = build_target(tmp_path, name, "-O2", "Prioritized")
+    done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=True,
+                          timeout=120)  # fmt: skip
+    found = dict(re.findall(r"^(\w+) ([0-9a-f]{16})$", done.stdout + done.stderr,
+                            flags=re.MULTILINE))  # fmt: skip
+    assert found == {"prioritized": run_host(tmp_path, name)["prioritized"]}
+    assert set_up_symbols(elf) == []
+    nm = subprocess.run(["arm-none-eabi-nm", "-C", str(elf)], capture_output=True, text=True,
+                        check=True).stdout  # fmt: skip
+    mixers = [line.split()[1] for line in nm.splitlines() if "::kMixer" in line]
+    assert mixers == ["r"]  # one Mixer, read-only data: no copy in RAM, no constructor
+    assert "prioritized_mix" in nm  # (the mixer is in it)
+    size = subprocess.run(["arm-none-eabi-size", "-A", str(elf)], capture_output=True,
+                          text=True, check=True).stdout  # fmt: skip
+    assert re.search(r"^\.data\s+0\s", size, flags=re.MULTILINE)
 
 
 def test_the_clip_image_runs_the_m4_clip_cycle(tmp_path):

@@ -2,11 +2,13 @@
 file in firmware/), per airframe and algorithm, measured under qemu-system-arm.
 
 - images: one per algorithm (Mixer<N, M, Algorithm::X>: that algorithm alone linked) and
-  one linking all four (Mixer<N, M>, chosen by config); every Mixer but the prioritized
-  one is a constexpr object (in .rodata, one per case: the px4 image holds three);
-- size: .text is the sum of the library's functions (namespace mixer, nm -S); .rodata,
-  .data, .bss are the test firmware's sections less those of the same firmware with no
-  mixer call (MIXER_NO_MIX): the tables and the constexpr Mixers, no start-up code;
+  one linking all four (Mixer<N, M>, chosen by config); every Mixer, the prioritized one
+  included, is a constexpr object (in .rodata, one per case: the px4 image holds three),
+  so no image links the set-up (tests/test_firmware.py checks nm);
+- size: .text is the sum of the library's functions (namespace mixer, nm -S, once per
+  address: a constructor's C1 and C2 names share one body); .rodata, .data, .bss are the
+  test firmware's sections less those of the same firmware with no mixer call
+  (MIXER_NO_MIX): the tables and the constexpr Mixers, no start-up code;
 - stack: the largest -fstack-usage frame among the mixer's own functions (a frame of a
   function the compiler inlined is counted in its caller);
 - instructions per mix: mean and worst over the 400 test vectors (half with a stopped
@@ -35,10 +37,12 @@ CLOCK_MHZ = 168.0
 
 def mixer_text(elf: Path) -> int:
     """Bytes of the library's own functions (namespace mixer, nm sizes): what the image
-    links for the mixer, the harness that calls it not counted."""
+    links for the mixer, the harness that calls it not counted. A function is counted once
+    per address: the names GCC gives one body (a constructor's C1 and C2 aliases) are not
+    two functions."""
     out = subprocess.run(["arm-none-eabi-nm", "-S", str(elf)], capture_output=True, text=True,
                          check=True).stdout  # fmt: skip
-    total = 0
+    sizes: dict[int, int] = {}
     for line in out.splitlines():
         fields = line.split()
         if (
@@ -46,8 +50,9 @@ def mixer_text(elf: Path) -> int:
             and fields[2] in "tTwW"
             and fields[3].startswith(("_ZN5mixer", "_ZNK5mixer"))
         ):
-            total += int(fields[1], 16)
-    return total
+            address = int(fields[0], 16)
+            sizes[address] = max(sizes.get(address, 0), int(fields[1], 16))
+    return sum(sizes.values())
 
 
 def sections(elf: Path) -> dict[str, int]:
@@ -90,9 +95,9 @@ def report() -> str:
         "(mps2-an386). One image per algorithm (`Mixer<N, M, Algorithm::X>` links that one",
         "alone) and one linking all (`Mixer<N, M>`, chosen by config, its rows under `all`);",
         ".text: the library's functions (nm); the other sections: the image less one without",
-        "a mix call (tables and Mixer objects). The Mixers are",
-        "`constexpr` objects in .rodata (one per row of the image: the px4 image holds three),",
-        "except the prioritized one (its set-up is run-time code: built on the stack).",
+        "a mix call (tables and Mixer objects). The Mixers, the prioritized one included, are",
+        "`constexpr` objects in .rodata (one per row of the image: the px4 image holds three):",
+        "the compiler runs their set-up, and no image links it.",
         "`tests/test_firmware.py` checks that the outputs are bit-identical to the host's.",
         "",
         "| airframe | links | case | .text | .rodata | .data | .bss | stack (B) | instructions per"

@@ -115,8 +115,8 @@ constexpr mixer::MixerConfig config_of(const Case& c) {
 }
 
 // The Mixer of case I: a constexpr object (in .rodata: tests/test_firmware.py reads nm),
-// built at compile time; the prioritized allocator's set-up is run-time code (its null
-// space), so that one is built on the stack.
+// built at compile time, the prioritized one included (its set-up is constexpr too, so
+// the image links none of it).
 template <int I>
 struct CaseMixer {
   static constexpr FirmwareMixer kMixer{kTables, config_of(kCases[I])};
@@ -173,12 +173,7 @@ template <int I>
 void run_cases() {
   if constexpr (I < kCaseCount) {
     if constexpr (linked(kCases[I].algorithm)) {
-      if constexpr (kCases[I].algorithm == mixer::Algorithm::Prioritized) {
-        const FirmwareMixer mix(kTables, config_of(kCases[I]));
-        run_case(kCases[I], mix);
-      } else {
-        run_case(kCases[I], CaseMixer<I>::kMixer);
-      }
+      run_case(kCases[I], CaseMixer<I>::kMixer);
     }
     run_cases<I + 1>();
   }

@@ -37,11 +37,17 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
     mask_top = _mm_movemask_ps(_mm_cmple_ps(_mm_sub_ps(_mm_loadu_ps(upper + k), na), tol));
     mask_bottom = _mm_movemask_ps(_mm_cmple_ps(_mm_sub_ps(na, _mm_loadu_ps(lower + k)), tol));
 #else
+    // a slab a* touches is rare: one branch per bound (a vcmp, vmrs, branch on Thumb-2)
+    // skips the bits of the others
+#pragma GCC unroll 4
     for (int q = 0; q < 4; ++q) {
       const float n[4] = {z.n[0][k + q], z.n[1][k + q], z.n[2][k + q], z.n[3][k + q]};
       const float na = dot1<15u>(n, a);
-      mask_top |= (upper[k + q] - na <= kTouching) << q;
-      mask_bottom |= (na - lower[k + q] <= kTouching) << q;
+      const float to_top = upper[k + q] - na, to_bottom = na - lower[k + q];
+      if (__builtin_expect(to_top <= kTouching || to_bottom <= kTouching, 0)) {
+        mask_top |= (to_top <= kTouching) << q;
+        mask_bottom |= (to_bottom <= kTouching) << q;
+      }
     }
 #endif
     // one bound touched, not both (a flat slab); lanes in order, lowest first
@@ -54,54 +60,26 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
   return count;
 }
 
-// y: the outputs of the n free motors use[0..n) with sum_p g[use[p]] y_p = rest, by their
-// normal equations (n known to the compiler: unrolled); false if singular or the residual
-// is above kFiberResidual.
-template <int n>
-MIXER_INLINE bool normal_solve(const float (&g)[4][4], const int (&use)[3], const float (&rest)[4],
-                               float (&y)[3]) {
-  float gu[3][4] = {};
-#pragma GCC unroll 3
-  for (int p = 0; p < n; ++p)
-    for (int j = 0; j < 4; ++j) gu[p][j] = g[use[p]][j];
-  float m[3][3] = {}, b[3] = {};
-#pragma GCC unroll 3
-  for (int p = 0; p < n; ++p) {
-    const float(&gp)[4] = gu[p];
-#pragma GCC unroll 3
-    for (int q = p; q < n; ++q) {  // symmetric: the same products, summed in the same order
-      const float(&gq)[4] = gu[q];
-      m[p][q] = m[q][p] = ((gp[0] * gq[0] + gp[1] * gq[1]) + gp[2] * gq[2]) + gp[3] * gq[3];
-    }
-    b[p] = ((gp[0] * rest[0] + gp[1] * rest[1]) + gp[2] * rest[2]) + gp[3] * rest[3];
-  }
-  if (!solve_rows<n>(m, b, y)) return false;
-  bool met = true;
-  for (int j = 0; j < 4; ++j) {
-    float e = -rest[j];
-#pragma GCC unroll 3
-    for (int p = 0; p < n; ++p) e += gu[p][j] * y[p];
-    met &= e <= kFiberResidual && e >= -kFiberResidual;
-  }
-  return met;
-}
-
 // x (dim r <= 4): free motors' outputs with sum_p g[p] x_p = rest (g: their generators), by
-// the normal equations of 3 of them (for r = 4 one held at 0: a point of the line); false
-// if none solve.
-inline bool free_motors(const float (&g)[4][4], int r, const float (&rest)[4], float (&x)[4]) {
-  for (int drop = r == 4 ? 0 : -1; drop < (r == 4 ? 4 : 0); ++drop) {
-    int use[3] = {}, n = 0;
-    for (int p = 0; p < r; ++p)
-      if (p != drop) use[n++] = p;
-    float y[3] = {};
-    const bool met = n == 3   ? normal_solve<3>(g, use, rest, y)
-                     : n == 2 ? normal_solve<2>(g, use, rest, y)
-                     : n == 1 ? normal_solve<1>(g, use, rest, y)
-                              : normal_solve<0>(g, use, rest, y);
-    if (!met) continue;
-    for (int p = 0; p < 4; ++p) x[p] = 0.0f;
-    for (int p = 0; p < n; ++p) x[use[p]] = y[p];
+// the normal equations of 3 of them (for r = 4 the first that solve, one held at 0: a point
+// of the line); false if none solve.
+inline bool free_motors(const float* const (&g)[4], int r, const float (&rest)[4],
+                        float (&x)[4]) {
+  float y[3] = {};
+  for (int p = 0; p < 4; ++p) x[p] = 0.0f;
+  if (r < 3) {
+    const bool met = r == 2   ? normal_solve<2>(g, rest, kFiberResidual, y)
+                     : r == 1 ? normal_solve<1>(g, rest, kFiberResidual, y)
+                              : normal_solve<0>(g, rest, kFiberResidual, y);
+    for (int p = 0; p < r; ++p) x[p] = y[p];
+    return met;
+  }
+  // r = 3: motors 0, 1, 2 (drop 3, which is not there); r = 4: each left out in turn
+  for (int drop = r == 4 ? 0 : 3; drop < 4; ++drop) {
+    const int a = drop == 0 ? 1 : 0, b = drop <= 1 ? 2 : 1, c = drop <= 2 ? 3 : 2;
+    const float* const use[4] = {g[a], g[b], g[c], g[c]};
+    if (!normal_solve<3>(use, rest, kFiberResidual, y)) continue;
+    x[a] = y[0], x[b] = y[1], x[c] = y[2];
     return true;
   }
   return false;
@@ -110,10 +88,12 @@ inline bool free_motors(const float (&g)[4][4], int r, const float (&rest)[4], f
 // x: in, a point of the line of 4 free motors; out, its point nearest target in limits.
 // g: the free motors' generators.
 template <int N>
-bool nearest_on_line(const float (&g)[4][4], const int (&free)[4], const float (&target)[N],
+bool nearest_on_line(const float* const (&g)[4], const int (&free)[4], const float (&target)[N],
                      const float (&lo)[N], const float (&hi)[N], float (&x)[4]) {
   float rows[4][4], w[4];  // E restricted to the free motors, by axis; w: its null vector
+#pragma GCC unroll 4
   for (int j = 0; j < 4; ++j)
+#pragma GCC unroll 4
     for (int p = 0; p < 4; ++p) rows[j][p] = g[p][j];
   bool found = false;
   for (int skip = 3; skip >= 0 && !found; --skip) {
@@ -141,13 +121,22 @@ bool nearest_on_line(const float (&g)[4][4], const int (&free)[4], const float (
 // slabs leave at most 4 motors free: 3 are fixed by E u = a, and 4 (a face with four
 // motors in one 3-space: symmetric frames) span a line, on which the nearest point to
 // target (P a*) within the limits is the answer. False (u untouched, u may be target)
-// otherwise. lower, upper: the slabs' bounds.
+// otherwise. lower, upper: the slabs' bounds (z's own: for z's limits, lo and hi are those).
 template <int N>
 bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
                  const float (&a)[4], const float (&target)[N], const float (&lo)[N],
                  const float (&hi)[N], float (&u)[N]) {
   static_assert(N <= 16, "motor bits in std::uint16_t");
-  const unsigned stopped = detail::equal_motors(lo, hi);  // held there, whatever a slab says
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  // held there, whatever a slab says: for z's own bounds (its limits), z's cached bits
+  const unsigned stopped = lower == z.lower ? z.stopped : detail::equal_motors(lo, hi);
+#else
+  unsigned stopped = 0u;  // equal_motors' bits, a branch per motor (a stopped one is rare; z's
+  // cached bits cost more on the Cortex-M4's failed-rotor vectors than they save)
+  for (int i = 0; i < N; ++i) {
+    if (__builtin_expect(lo[i] == hi[i], 0)) stopped |= 1u << i;
+  }
+#endif
   int slab[kMaxTouched];
   bool top[kMaxTouched];
   const int touched = detail::touched_slabs(z, lower, upper, a, slab, top);
@@ -172,12 +161,12 @@ bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* up
     for (int j = 0; j < 4; ++j) rest[j] -= z.g[i][j] * v;
   }
   int free[4] = {};
-  float g[4][4] = {};  // the free motors' generators, gathered
+  const float* g[4] = {z.g[0], z.g[0], z.g[0], z.g[0]};  // the free motors' generators
   int r = 0;
   for (unsigned bits = loose; bits != 0u; bits &= bits - 1u, ++r) {
     if (r == 4) return false;  // more than 4 free motors
     free[r] = __builtin_ctz(bits);
-    for (int j = 0; j < 4; ++j) g[r][j] = z.g[free[r]][j];
+    g[r] = z.g[free[r]];
   }
   float x[4] = {};
   if (!detail::free_motors(g, r, rest, x)) return false;
@@ -186,10 +175,21 @@ bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* up
     const int i = free[q];
     if (!(x[q] >= lo[i] - kFiberResidual && x[q] <= hi[i] + kFiberResidual)) return false;
   }
-  for (int i = 0; i < N; ++i) u[i] = lo[i];
-  for (unsigned bits = at_hi; bits != 0u; bits &= bits - 1u) {
-    const int i = __builtin_ctz(bits);
-    u[i] = hi[i];
+  int i = 0;  // hi where a slab holds the motor there, else lo (then the free motors)
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (; i + 4 <= N; i += 4) {  // u may be target: written only now, no vector read after
+    const __m128i bit = _mm_set_epi32(8, 4, 2, 1);
+    const __m128i on = _mm_set1_epi32(static_cast<int>(at_hi >> i));
+    const __m128 pick = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(on, bit), bit));
+    _mm_storeu_ps(u + i, _mm_or_ps(_mm_and_ps(pick, _mm_loadu_ps(hi + i)),
+                                   _mm_andnot_ps(pick, _mm_loadu_ps(lo + i))));
+  }
+#endif
+  const int rest_from = i;  // the motors left: lo, then hi by at_hi's bits (Thumb-2's best)
+  for (; i < N; ++i) u[i] = lo[i];
+  for (unsigned bits = at_hi >> rest_from << rest_from; bits != 0u; bits &= bits - 1u) {
+    const int h = __builtin_ctz(bits);
+    u[h] = hi[h];
   }
   for (int q = 0; q < r; ++q) u[free[q]] = x[q];
   return true;

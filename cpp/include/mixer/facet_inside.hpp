@@ -100,10 +100,15 @@ MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, co
 #endif
 }
 
+// kMissTold: facet_holds tells the slab it failed at (SSE2 reads a class whole, 4 at a time).
+// kSureThrust: level 3 always first tries t = d_t (prioritized_facets.hpp): on SSE2 that test
+// costs less than half the level; one slab at a time it lost more where it failed (the
+// Cortex-M4's saturating vectors, tests/test_firmware.py) than it saved, so there only
+// after level 1's like test held
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
-inline constexpr bool kMissTold = false;  // facet_holds reads a class whole, 4 at a time
+inline constexpr bool kMissTold = false, kSureThrust = true;
 #else
-inline constexpr bool kMissTold = true;
+inline constexpr bool kMissTold = true, kSureThrust = false;
 #endif
 
 // The least ratio of level 1's ray r (f = 0, v = d_att) over the slabs from `from` on.
@@ -142,32 +147,39 @@ MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const float* lower
   return clamp_value(hi, 0.0f, 1.0f);
 }
 
-// True when x (roll, pitch, yaw, thrust) lies in every slab of E alone: in Z. A saturating
-// demand is usually out of several slabs: the first group of 4 that holds one ends it.
+// True when x (roll, pitch, yaw, thrust; the components kX) lies in every slab of E alone: in
+// Z. A saturating demand is usually out of several slabs: the first group of 4 out ends it.
 // touching: x within kTouching of one bound of a slab (facet_fiber.hpp's touched_slabs, the
-// same test): false, x is inside Z and the tie-break has no face to read.
-template <int N>
+// same test): false, x is inside Z and the tie-break has no face to read. kSure: with
+// kSureInside to spare at both bounds (the padding's zero normals not tested), no touching.
+template <unsigned kX, bool kSure, int N>
 bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
                  const float (&x)[4], bool& touching) {
   int one = 0;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
-  const __m128 tol = _mm_set1_ps(kTouching);
+  const __m128 tol = _mm_set1_ps(kTouching), sure = _mm_set1_ps(kSureInside);
   for (int k = z.begin[1]; k < z.begin[2]; k += 4) {
     const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
                          _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
-    const __m128 nx = dot4<15u>(n, x);
-    const __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+    const __m128 nx = dot4<kX>(n, x);
+    __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+    if constexpr (kSure) l = _mm_add_ps(l, sure), h = _mm_sub_ps(h, sure);
     const __m128 out = _mm_or_ps(_mm_cmplt_ps(nx, l), _mm_cmpgt_ps(nx, h));
-    if (_mm_movemask_ps(out) != 0) return false;
-    one |= _mm_movemask_ps(_mm_xor_ps(_mm_cmple_ps(_mm_sub_ps(h, nx), tol),
-                                      _mm_cmple_ps(_mm_sub_ps(nx, l), tol)));
+    const int m = _mm_movemask_ps(out);  // kSure: not the padding's lanes, from e_end on
+    if ((kSure && k + 4 > z.e_end ? m & ((1 << (z.e_end - k)) - 1) : m) != 0) return false;
+    if constexpr (!kSure) {
+      one |= _mm_movemask_ps(_mm_xor_ps(_mm_cmple_ps(_mm_sub_ps(h, nx), tol),
+                                        _mm_cmple_ps(_mm_sub_ps(nx, l), tol)));
+    }
   }
 #else
-  for (int k = z.begin[1]; k < z.begin[2]; ++k) {
+  for (int k = z.begin[1]; k < z.e_end; ++k) {  // (the padding: in, touching none)
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
-    const float nx = dot1<15u>(n, x);
-    if (nx < lower[k] || nx > upper[k]) return false;
-    one |= (upper[k] - nx <= kTouching) != (nx - lower[k] <= kTouching);
+    const float nx = dot1<kX>(n, x);
+    float l = lower[k], h = upper[k];
+    if constexpr (kSure) l = l + kSureInside, h = h - kSureInside;
+    if (nx < l || nx > h) return false;
+    if constexpr (!kSure) one |= (h - nx <= kTouching) != (nx - l <= kTouching);
   }
 #endif
   touching = one != 0;

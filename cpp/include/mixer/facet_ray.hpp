@@ -15,8 +15,10 @@
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 
-inline constexpr float kParallelRay = 1e-6f;  // |n.v| / |v| below: the slab does not bound
 inline constexpr float kTouching = 2e-6f;  // n.a* within this of a bound: the slab is touched
+// A point this far inside every slab of E is in Z with a ball of about this radius (unit
+// normals), so in every widened slab, however rounded: 50 times the bounds' rounding
+inline constexpr float kSureInside = 1e-4f;
 
 // A level's question: x = f + lambda v with yaw free over f_yaw + [0, yaw] (or [yaw, 0]
 // when yaw < 0: every level's segment has an end at f's yaw) and thrust over [0, t_hi]; v
@@ -104,6 +106,28 @@ MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const float* lower,
     h = _mm_sub_ps(h, _mm_mul_ps(th, _mm_load_ps(&z.thrust_neg[k])));
   }
 }
+#else
+// Slab k of facet_interval's portable loop: b, the bound lambda's upper end meets and its
+// yaw and thrust widening, then the same for the lower end (upper, widen_hi, thrust_neg, lower,
+// widen_lo, thrust_pos for n.v > 0, as the lane's max(x, y) of the SSE2 loop: l <= h; the
+// other way round for n.v < 0). The SSE2 loop's operations in its order: equal bit for bit.
+template <unsigned kF, bool kYaw, bool kThrust, bool kLow>
+MIXER_INLINE void slab_ratio(const float* const (&b)[6], const FacetRay& r, int k,
+                             const float (&n)[4], float inv, float& lam_lo, float& lam_hi) {
+  float h = b[0][k];
+  if constexpr (kYaw) h = h - r.yaw * b[1][k];
+  if constexpr (kThrust) h = h - r.t_hi * b[2][k];
+  const float nf = kF != 0u ? dot1<kF>(n, r.f) : 0.0f;
+  if constexpr (kF != 0u) h = h - nf;
+  lam_hi = lane_min(h * inv, lam_hi);
+  if constexpr (kLow) {
+    float l = b[3][k];
+    if constexpr (kYaw) l = l - r.yaw * b[4][k];
+    if constexpr (kThrust) l = l - r.t_hi * b[5][k];
+    if constexpr (kF != 0u) l = l - nf;
+    lam_lo = lane_max(l * inv, lam_lo);
+  }
+}
 #endif
 
 // [lambda_lo, lambda_hi] narrowed to the lambdas whose x lies in every slab of normals
@@ -122,8 +146,7 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
   // max of n_yaw y over the segment: yaw n+ (yaw >= 0) or yaw n-; the min: the other
   const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;
   const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
-  const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 yaw = _mm_set1_ps(r.yaw), th = _mm_set1_ps(r.t_hi);
+  const __m128 one = _mm_set1_ps(1.0f), yaw = _mm_set1_ps(r.yaw), th = _mm_set1_ps(r.t_hi);
   const __m128 eps_hi = _mm_set1_ps(eps), eps_lo = _mm_set1_ps(-eps);
   const __m128 far_lo = _mm_set1_ps(-3.0e38f), far_hi = _mm_set1_ps(3.0e38f);
   __m128 lam_lo = range.lo, lam_hi = range.hi;
@@ -135,9 +158,14 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
       l = _mm_sub_ps(l, nf);
       h = _mm_sub_ps(h, nf);
     }
-    const __m128 nv = dot4<kV>(n, r.v);
-    const __m128 bounds = _mm_or_ps(_mm_cmpgt_ps(nv, eps_hi), _mm_cmplt_ps(nv, eps_lo));
-    const __m128 inv = _mm_and_ps(bounds, _mm_div_ps(one, nv));
+    __m128 bounds, inv;
+    if constexpr (kV == kThrustOnly) {  // v = e_thrust (level 3): 1 / n.v as below, cached
+      inv = _mm_load_ps(&z.thrust_inv[k]), bounds = _mm_cmpneq_ps(inv, _mm_setzero_ps());
+    } else {
+      const __m128 nv = dot4<kV>(n, r.v);
+      bounds = _mm_or_ps(_mm_cmpgt_ps(nv, eps_hi), _mm_cmplt_ps(nv, eps_lo));
+      inv = _mm_and_ps(bounds, _mm_div_ps(one, nv));
+    }
     const __m128 x = _mm_mul_ps(l, inv), y = _mm_mul_ps(h, inv);
     if constexpr (kLow) {
       lam_lo = _mm_max_ps(_mm_or_ps(_mm_and_ps(bounds, _mm_min_ps(x, y)),
@@ -148,31 +176,19 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
   }
   range.lo = lam_lo, range.hi = lam_hi;
 #else
-  // One slab at a time, so a slab that does not bound is skipped, and of the others only
-  // the bound lambda's end meets is widened: for n.v > 0 the upper one gives lambda_hi (the
-  // lane's max(x, y) above: l <= h), for n.v < 0 the lower one. Equal bit for bit.
+  // One slab at a time, so a slab that does not bound is skipped, and one path per sign of
+  // n.v (slab_ratio): no third compare, no selected loads.
   float lam_lo = range.lo, lam_hi = range.hi;
   const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as in the loop above
   const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
+  const float* const up[6] = {upper, widen_hi, z.thrust_neg, lower, widen_lo, z.thrust_pos};
+  const float* const down[6] = {lower, widen_lo, z.thrust_pos, upper, widen_hi, z.thrust_neg};
   for (int k = from; k < to; ++k) {
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
-    const float nv = dot1<kV>(n, r.v);
-    if (!(nv > eps || nv < -eps)) continue;
-    const bool up = nv > 0.0f;
-    float h = up ? upper[k] : lower[k];
-    if constexpr (kYaw) h = h - r.yaw * (up ? widen_hi : widen_lo)[k];
-    if constexpr (kThrust) h = h - r.t_hi * (up ? z.thrust_neg : z.thrust_pos)[k];
-    const float nf = kF != 0u ? dot1<kF>(n, r.f) : 0.0f;
-    if constexpr (kF != 0u) h = h - nf;
-    const float inv = 1.0f / nv;
-    lam_hi = lane_min(h * inv, lam_hi);
-    if constexpr (kLow) {
-      float l = up ? lower[k] : upper[k];
-      if constexpr (kYaw) l = l - r.yaw * (up ? widen_lo : widen_hi)[k];
-      if constexpr (kThrust) l = l - r.t_hi * (up ? z.thrust_pos : z.thrust_neg)[k];
-      if constexpr (kF != 0u) l = l - nf;
-      lam_lo = lane_max(l * inv, lam_lo);
-    }
+    const float nv = dot1<kV>(n, r.v);  // (a divide here: fewer instructions than a load)
+    if (nv > eps) slab_ratio<kF, kYaw, kThrust, kLow>(up, r, k, n, 1.0f / nv, lam_lo, lam_hi);
+    else if (nv < -eps) slab_ratio<kF, kYaw, kThrust, kLow>(down, r, k, n, 1.0f / nv, lam_lo,
+                                                             lam_hi);
   }
   range.lo = lam_lo, range.hi = lam_hi;
 #endif

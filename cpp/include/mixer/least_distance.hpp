@@ -67,15 +67,16 @@ bool active_solve(const DualActiveSet<N>& q, const float (&v)[N], float (&r)[N])
 }
 
 // The most violated inactive row, or -1 when w meets every row. Rows i and N + i are Z_i
-// and -Z_i (least_distance_tiebreak): one product per motor serves both.
+// and -Z_i (least_distance_tiebreak): one product per motor serves both. zero: w = 0 (the
+// start), whose products sum to +0 exactly, so none is taken.
 template <int N>
-int most_violated(const DualActiveSet<N>& q, const float (&w)[N]) {
+int most_violated(const DualActiveSet<N>& q, const float (&w)[N], bool zero = false) {
   int worst = -1;
   float most = -kViolationTolerance;
   for (int i = 0; i < N; ++i) {
     if (!(q.norm[i] > 0.0f)) continue;
     float zw = 0.0f;
-    for (int c = 0; c < q.k; ++c) zw += q.row[i][c] * w[c];
+    for (int c = 0; c < q.k && !zero; ++c) zw += q.row[i][c] * w[c];
     for (int side = 0; side < 2; ++side) {
       const int r = side == 0 ? i : N + i;
       const float value = (side == 0 ? zw : -zw) - q.bound[r];
@@ -174,7 +175,7 @@ int least_distance_tiebreak(const NullSpace<N>& space, const float (&target)[N],
     q.bound[N + i] = p[i] - hi[i];
   }
   float w[N] = {};
-  for (int add = detail::most_violated(q, w); add >= 0; add = detail::most_violated(q, w)) {
+  for (int add = detail::most_violated(q, w, true); add >= 0; add = detail::most_violated(q, w)) {
     if (!detail::add_row(q, add, w, left)) return 0;
   }
   for (int i = 0; i < N; ++i) {

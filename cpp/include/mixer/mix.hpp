@@ -4,7 +4,8 @@
 //   mixer::MixerState<4> state;                               // the only mutable data, and
 //   quad.mix(state, command, dt, result);                     // every cycle (a MixResult)
 // Mixer holds what is derived once from (tables, config) (prepared_tables.hpp), built by a
-// constexpr constructor (a constexpr Mixer is data in flash; a table or config that fails
+// constexpr constructor for every algorithm, the prioritized one included (a constexpr
+// Mixer is data in flash and its set-up code is not linked; a table or config that fails
 // its check then fails to compile, at the MIXER_ENSURE), and runs the cycle on it
 // (cycle.hpp; on a Cortex-M unrolled, with section 5 in one pass: finish_scalar.hpp)
 // or the register-only clip cycle that equals it bit for bit (clip_cycle_sse2.hpp where
@@ -58,6 +59,9 @@ class Mixer {
 
   constexpr const MixerConfig& config() const { return prepared_.config; }
   constexpr const MixerTables<N, M>& tables() const { return *tables_; }
+  // What was derived from (tables, config), read-only: to check that a Mixer built at
+  // compile time holds what one built at run time does (cpp/tests/constexpr_mixer.cpp).
+  constexpr const PreparedTables<N, M, L::kPrioritized>& prepared() const { return prepared_; }
 
   // command: dim M, command units, table axis order (any value, NaN and inf included);
   // dt: s since the previous cycle (slew limiting), finite and >= 0; state: updated.

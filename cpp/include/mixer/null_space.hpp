@@ -4,10 +4,11 @@
 // table (PreparedTables), in float32, by Gram-Schmidt with re-orthogonalization: first the
 // rows of E (the row space), then the unit vectors e_0.. e_{N-1} against everything so far;
 // a unit vector that keeps a part larger than kNullSpaceTolerance adds a column of Z.
+// constexpr, so that a Mixer built at compile time holds it (its roots: sqrt_strict, the
+// same correctly rounded float at compile time and at run time).
 #pragma once
 
 #include "mixer/fp_strict.hpp"
-#include "mixer/square_root.hpp"
 #include "mixer/tables.hpp"
 
 MIXER_FP_STRICT_BEGIN
@@ -28,7 +29,7 @@ namespace detail {
 
 // v minus its components along basis[0..count), twice (dim N); returns |v| after.
 template <int N>
-float orthogonalize(float (&v)[N], const float (&basis)[N][N], int count) {
+constexpr float orthogonalize(float (&v)[N], const float (&basis)[N][N], int count) {
   for (int pass = 0; pass < 2; ++pass) {
     for (int c = 0; c < count; ++c) {
       float dot = 0.0f;
@@ -44,24 +45,24 @@ float orthogonalize(float (&v)[N], const float (&basis)[N][N], int count) {
   for (int i = 0; i < N; ++i) {
     norm += v[i] * v[i];
   }
-  return square_root(norm);
+  return sqrt_strict(norm);
 }
 
 }  // namespace detail
 
 // columns: E by column (columns[i] = what motor i produces per unit thrust, dim M).
 template <int N, int M>
-NullSpace<N> make_null_space(const float (&columns)[N][M]) {
+constexpr NullSpace<N> make_null_space(const float (&columns)[N][M]) {
   float basis[N][N] = {};  // row space first, then the null space
   int count = 0;
   for (int j = 0; j < M && count < N; ++j) {
-    float v[N];
+    float v[N] = {};
     float scale = 0.0f;
     for (int i = 0; i < N; ++i) {
       v[i] = columns[i][j];
       scale += v[i] * v[i];
     }
-    scale = square_root(scale);
+    scale = sqrt_strict(scale);
     const float norm = detail::orthogonalize(v, basis, count);
     if (scale > 0.0f && norm > kNullSpaceTolerance * scale) {
       for (int i = 0; i < N; ++i) {
@@ -92,7 +93,7 @@ NullSpace<N> make_null_space(const float (&columns)[N][M]) {
   for (int i = 0; i < N; ++i) {
     float norm = 0.0f;
     for (int c = 0; c < space.k; ++c) norm += space.z[c][i] * space.z[c][i];
-    space.row_norm[i] = square_root(norm);
+    space.row_norm[i] = sqrt_strict(norm);
     for (int j = 0; j < N; ++j) {
       float dot = 0.0f;
       for (int c = 0; c < space.k; ++c) dot += space.z[c][i] * space.z[c][j];

@@ -60,7 +60,7 @@ struct PreparedTables {
   Axis axes[M] = {};
   bool prioritized_ready = false;
   // groups, LP rows, null space (prioritized.hpp): built by the first prepare_config() that
-  // selects the prioritized allocator (its set-up is run-time code).
+  // selects the prioritized allocator (constexpr too: at compile time for a constexpr Mixer).
   std::conditional_t<kPrioritized, PrioritizedTables<N, M>, NoPrioritizedTables> prioritized{};
 };
 

@@ -82,7 +82,8 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   const float demand4[4] = {dr, dp, dy, dt};
   // d in Z: a* = d itself. (A square E has Z = P^-1 of the box: d is not, P d being out.)
   bool touching = true;
-  if (!c.square && dt >= 0.0f && detail::in_zonotope(z, c.lower, c.upper, demand4, touching)) {
+  if (!c.square && dt >= 0.0f &&
+      detail::in_zonotope<15u, false>(z, c.lower, c.upper, demand4, touching)) {
     for (int k = 0; k < 4; ++k) a[k] = demand4[k];
     if (mix_inside(c, a, u)) return FacetAnswer::Inside;
     return touching ? FacetAnswer::TieBreak : FacetAnswer::TieBreakInterior;
@@ -91,11 +92,16 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
   float lo, hi;
   // Level 1: lambda = s_att, yaw over [0, d_yaw], thrust over [0, T_hi] free.
   float s_att = 1.0f;
-  if (att_size > 0.0f) {
+  bool sure = att_size <= 0.0f;  // (d_att, 0, t_mid) surely in Z
+  if (!sure) {
     const FacetRay r{{0.0f, 0.0f, 0.0f, 0.0f}, {dr, dp, 0.0f, 0.0f}, att_size, dy, t_hi};
     // s_att = 1 when d_att itself is in every slab (most saturating demands on hex and octa
-    // frames give up yaw or thrust, not attitude); else the ratios
-    s_att = detail::attitude_scale(z, c.lower, c.upper, r);
+    // frames give up yaw or thrust, not attitude); else the ratios. First E's slabs (28 of 88
+    // on octa_x): (d_att, yaw 0, a thrust in [0, T_hi]: mid-way between the zero-torque ones,
+    // where frames have the most attitude) surely in Z is d_att surely in every widened slab
+    const float t_mid = 0.5f * (t0 + c.t0_hi), x[4] = {dr, dp, 0.0f, t_mid < t_hi ? t_mid : t_hi};
+    sure = detail::in_zonotope<11u, true>(z, c.lower, c.upper, x, touching);
+    s_att = sure ? 1.0f : detail::attitude_scale(z, c.lower, c.upper, r);
   }
   const float ar = s_att * dr, ap = s_att * dp;
   const float at_best[4] = {ar, ap, dy, clamp_value(dt, 0.0f, t_hi)};
@@ -117,18 +123,24 @@ FacetAnswer facet_levels(const FacetCycle<N, M>& c, const MixerConfig& config,
     s_yaw_lo = best < reserve ? best : reserve;
   }
   // Level 3: the thrust nearest d_t, yaw over [s_yaw_lo d_yaw, d_yaw] free (as f's yaw plus
-  // a segment from it; the class with e_yaw has n_yaw = 0 and reads neither).
-  const float y_res = s_yaw_lo * dy;
-  const FacetRay rt{{ar, ap, y_res, 0.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, dy - y_res, 0.0f};
-  detail::LambdaRange thrust;
-  detail::facet_interval<kRollPitch, kThrustOnly, false, false, true>(z, c.lower, c.upper, rt,
-                                                                      b[0], b[1], thrust);
-  detail::facet_interval<kRollPitch | kYawOnly, kThrustOnly, true, false, true>(
-      z, c.lower, c.upper, rt, b[1], b[2], thrust);
-  thrust.read(lo, hi);
-  lo = lo > 0.0f ? lo : 0.0f;
-  hi = hi < t_hi ? hi : t_hi;
-  const float t = clamp_value(dt, lo, hi > lo ? hi : lo);
+  // a segment from it; the class with e_yaw has n_yaw = 0 and reads neither). (a_att, y_res,
+  // d_t) surely in Z (a ball around it is) puts d_t inside every slab's ratios by far more
+  // than their rounding: t = d_t bit for bit, from E's slabs alone (7 groups of 14 on octa_x).
+  const float y_res = s_yaw_lo * dy, x3[4] = {ar, ap, y_res, dt};
+  float t = dt;
+  sure = (detail::kSureThrust || sure) && dt >= 0.0f && dt <= t_hi;  // else the clamps decide
+  if (!(sure && detail::in_zonotope<15u, true>(z, c.lower, c.upper, x3, touching))) {
+    const FacetRay rt{{ar, ap, y_res, 0.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 1.0f, dy - y_res, 0.0f};
+    detail::LambdaRange thrust;
+    detail::facet_interval<kRollPitch, kThrustOnly, false, false, true>(z, c.lower, c.upper, rt,
+                                                                        b[0], b[1], thrust);
+    detail::facet_interval<kRollPitch | kYawOnly, kThrustOnly, true, false, true>(
+        z, c.lower, c.upper, rt, b[1], b[2], thrust);
+    thrust.read(lo, hi);
+    lo = lo > 0.0f ? lo : 0.0f;
+    hi = hi < t_hi ? hi : t_hi;
+    t = clamp_value(dt, lo, hi > lo ? hi : lo);
+  }
   const float yaw_best[4] = {ar, ap, dy, t};
   if (!(attitude_all && t == dt) && mix_inside(c, yaw_best, u)) return FacetAnswer::Inside;
   // Level 4: s_yaw as high as the rest allows.
@@ -156,8 +168,12 @@ MIXER_NOINLINE bool facet_mix(const PrioritizedTables<N, M>& p,
                const float (&hi)[N], int left, float (&x)[N]) {
   const ZonotopeFacets<N>& z = p.facets;
   if (!z.ready || !p.right_inverse || !facet_order(config)) return false;
-  int differ = 0;  // limits other than the cached ones (a failed rotor); a 4-wide loop
-  for (int i = 0; i < N; ++i) differ += (lo[i] != z.lo[i]) | (hi[i] != z.hi[i]);
+  int differ = 0;  // limits other than the cached ones (a failed rotor)
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (int i = 0; i < N; ++i) differ += (lo[i] != z.lo[i]) | (hi[i] != z.hi[i]);  // 4-wide
+#else
+  for (int i = 0; i < N && differ == 0; ++i) differ = (lo[i] != z.lo[i]) | (hi[i] != z.hi[i]);
+#endif
   const bool cached = differ == 0;
   constexpr int K = ZonotopeFacets<N>::K;
   alignas(16) float own_lower[K], own_upper[K];  // for other limits (a failed rotor)

@@ -32,9 +32,10 @@ struct CrashBasis {
 // A: rows x C (the LP rows, scale columns zero), thrust_row: the row of t or -1; t_column:
 // t's column. Gauss-Jordan on [A | I]: t pivots in the thrust row, then the largest motor
 // entry over the remaining rows and motor columns, until every row has a basic column.
+// constexpr: part of a Mixer built at compile time.
 template <int R, int C>
-CrashBasis<R, C> make_crash_basis(const float (&a)[R][C], int rows, int thrust_row,
-                                  int t_column, int motors) {
+constexpr CrashBasis<R, C> make_crash_basis(const float (&a)[R][C], int rows, int thrust_row,
+                                            int t_column, int motors) {
   CrashBasis<R, C> c{};
   rows = rows < R ? rows : R;  // (rows <= R always; said for the compiler's bounds check)
   if (thrust_row >= rows || t_column >= C) return c;

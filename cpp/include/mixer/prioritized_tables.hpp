@@ -1,6 +1,7 @@
 // What the prioritized allocator (prioritized.hpp, docs/prioritized.md) derives once per
 // table: the group each table row belongs to, the rows it uses, and the null space of the
-// effectiveness (null_space.hpp) for the tie-break. Built by prepare_tables().
+// effectiveness (null_space.hpp) for the tie-break. Built by prepare_config() (at compile
+// time for a constexpr Mixer: every set-up function here is constexpr).
 #pragma once
 
 #include <cstdint>
@@ -39,8 +40,9 @@ struct PrioritizedTables {
 // columns: the effectiveness by column (dim N x M); axes: the table's (dim M).
 // Into p, in place (no temporary of its size on the stack).
 template <int N, int M>
-void make_prioritized_tables(const float (&columns)[N][M], const float (&mix_columns)[M][N],
-                             const Axis (&axes)[M], PrioritizedTables<N, M>& p) {
+constexpr void make_prioritized_tables(const float (&columns)[N][M],
+                                       const float (&mix_columns)[M][N], const Axis (&axes)[M],
+                                       PrioritizedTables<N, M>& p) {
   p.rows = 0;
   p.thrust = p.yaw = -1;
   for (int j = 0; j < M; ++j) {
@@ -78,9 +80,10 @@ void make_prioritized_tables(const float (&columns)[N][M], const float (&mix_col
 // and the closed form's bounds for the limits lo, hi (dim N); prepare_config() calls it.
 inline constexpr float kRightInverse = 1e-5f;
 template <int N, int M>
-void set_prioritized_limits(PrioritizedTables<N, M>& p, const float (&mix_columns)[M][N],
-                            const float (&columns)[N][M], const float (&lo)[N],
-                            const float (&hi)[N]) {
+constexpr void set_prioritized_limits(PrioritizedTables<N, M>& p,
+                                      const float (&mix_columns)[M][N],
+                                      const float (&columns)[N][M], const float (&lo)[N],
+                                      const float (&hi)[N]) {
   bool identity = true;
   for (int r = 0; r < p.rows; ++r) {
     for (int c = 0; c < p.rows; ++c) {

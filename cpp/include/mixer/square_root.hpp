@@ -1,8 +1,9 @@
-// Square root by plain float arithmetic, for the prioritized allocator's start-up and
-// tie-break steps (null_space.hpp, least_distance.hpp): std::sqrt keeps a call to sqrtf for
-// a negative argument (errno), which drags errno and newlib's reentrancy data into a
-// firmware image (tests/test_firmware.py forbids both). An exponent-halving first guess and
-// four Newton steps y = (y + x / y) / 2: within an ulp or two of the exact root.
+// Square root by plain float arithmetic, for the prioritized allocator's tie-break
+// (least_distance.hpp; the table set-up, constexpr, takes sqrt_strict): std::sqrt keeps a
+// call to sqrtf for a negative argument (errno), which drags errno and newlib's reentrancy
+// data into a firmware image (tests/test_firmware.py forbids both). An exponent-halving
+// first guess and four Newton steps y = (y + x / y) / 2: within an ulp or two of the exact
+// root.
 #pragma once
 
 #include "mixer/fp_strict.hpp"

@@ -36,7 +36,8 @@ MIXER_INLINE unsigned violated_motors(const float (&x)[N], const float (&low)[N]
     over |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(v, _mm_loadu_ps(high + i)))) << i;
   }
 #endif
-  for (; i < N; ++i) {
+  for (; i < N; ++i) {  // a motor past its limit is rare: one branch per limit for the rest
+    if (!(x[i] < low[i]) && !(x[i] > high[i])) continue;
     under |= static_cast<unsigned>(x[i] < low[i]) << i;
     over |= static_cast<unsigned>(x[i] > high[i]) << i;
   }
@@ -80,8 +81,11 @@ bool tiebreak_one_row(const NullSpace<N>& space, const float (&p)[N], const floa
       for (int b = 0; b < r; ++b) m[a][b] = space.projector[rows[a]][rows[b]];
       rhs[a] = bound[a] - p[rows[a]];
     }
-    const bool solved = r == 1   ? detail::solve_rows<1>(m, rhs, beta)  // the usual guesses
+    // unrolled up to r = 3 (solve_small's operations in its order: the same beta); 4 rows,
+    // the rarest guess, by the loop
+    const bool solved = r == 1   ? detail::solve_rows<1>(m, rhs, beta)
                         : r == 2 ? detail::solve_rows<2>(m, rhs, beta)
+                        : r == 3 ? detail::solve_rows<3>(m, rhs, beta)
                                  : detail::solve_small(m, rhs, r, beta);
     if (!solved) return false;
     for (int a = 0; a < r; ++a) {

@@ -1,7 +1,8 @@
 // The bounds of the closed form's slabs (zonotope.hpp) for a set of limits: the support
 // function of Z = {E u : lo <= u <= hi} along each normal, once per set of limits (cached
 // with the tables), or per cycle from the cached one for the motors whose limits differ (a
-// failed rotor); and T_0's interval, the thrusts with roll = pitch = yaw = 0.
+// failed rotor); and T_0's interval, the thrusts with roll = pitch = yaw = 0. constexpr:
+// the cached bounds are part of a Mixer built at compile time.
 #pragma once
 
 #include "mixer/fp_strict.hpp"
@@ -12,8 +13,9 @@ namespace mixer {
 
 // The slab bounds for the limits lo, hi (dim N): the support function of Z per normal.
 template <int N>
-void zonotope_bounds(const ZonotopeFacets<N>& z, const float (&lo)[N], const float (&hi)[N],
-                     float (&lower)[ZonotopeFacets<N>::K], float (&upper)[ZonotopeFacets<N>::K]) {
+constexpr void zonotope_bounds(const ZonotopeFacets<N>& z, const float (&lo)[N],
+                               const float (&hi)[N], float (&lower)[ZonotopeFacets<N>::K],
+                               float (&upper)[ZonotopeFacets<N>::K]) {
   for (int k = 0; k < z.begin[4]; ++k) {
     float l = 0.0f, h = 0.0f;
     for (int i = 0; i < N; ++i) {
@@ -28,11 +30,15 @@ void zonotope_bounds(const ZonotopeFacets<N>& z, const float (&lo)[N], const flo
 
 // The bounds for limits lo, hi (dim N) from the cached ones: only the motors whose limits
 // differ (a failed rotor) change their term of the support function. Into lower, upper;
-// the number of motors that differ, and the last of them (-1 if none).
+// the number of motors that differ, and the last of them (-1 if none). Out of line, as
+// zonotope_t0: zonotope_cycle_bounds stays small enough to be inlined in the cycle, where a
+// stopped rotor's cached bounds then cost no call.
 template <int N>
-int zonotope_bounds_changed(const ZonotopeFacets<N>& z, const float (&lo)[N],
-                            const float (&hi)[N], float (&lower)[ZonotopeFacets<N>::K],
-                            float (&upper)[ZonotopeFacets<N>::K], int& motor) {
+MIXER_NOINLINE constexpr int zonotope_bounds_changed(const ZonotopeFacets<N>& z,
+                                                     const float (&lo)[N], const float (&hi)[N],
+                                                     float (&lower)[ZonotopeFacets<N>::K],
+                                                     float (&upper)[ZonotopeFacets<N>::K],
+                                                     int& motor) {
   const float* from_lower = z.lower;  // the first motor's pass reads the cache: no copy
   const float* from_upper = z.upper;
   int changed = 0;
@@ -57,8 +63,8 @@ int zonotope_bounds_changed(const ZonotopeFacets<N>& z, const float (&lo)[N],
 // T_0's interval for the bounds lower, upper: the t with (0, 0, 0, t) in Z, by the slabs
 // of E alone; t_lo > t_hi when no output zeroes roll, pitch and yaw.
 template <int N>
-void zonotope_t0(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                 float& t_lo, float& t_hi) {
+MIXER_NOINLINE constexpr void zonotope_t0(const ZonotopeFacets<N>& z, const float* lower,
+                                          const float* upper, float& t_lo, float& t_hi) {
   t_lo = -3.0e38f, t_hi = 3.0e38f;
   for (int k = z.begin[1]; k < z.begin[2]; ++k) {
     const float nt = z.n[3][k];
@@ -73,11 +79,13 @@ void zonotope_t0(const ZonotopeFacets<N>& z, const float* lower, const float* up
 // Caches the bounds and T_0's interval for the limits lo, hi (dim N), and the same with
 // each motor stopped (the others at lo, hi), the failed-rotor cycle's common case.
 template <int N>
-void set_zonotope_limits(ZonotopeFacets<N>& z, const float (&lo)[N], const float (&hi)[N]) {
-  for (int i = 0; i < N; ++i) z.lo[i] = lo[i], z.hi[i] = hi[i];
+constexpr void set_zonotope_limits(ZonotopeFacets<N>& z, const float (&lo)[N],
+                                   const float (&hi)[N]) {
+  z.stopped = 0u;
+  for (int i = 0; i < N; ++i) z.lo[i] = lo[i], z.hi[i] = hi[i], z.stopped |= (lo[i] == hi[i]) << i;
   zonotope_bounds(z, lo, hi, z.lower, z.upper);
   zonotope_t0(z, z.lower, z.upper, z.t0_lo, z.t0_hi);
-  float stop_lo[N], stop_hi[N];
+  float stop_lo[N] = {}, stop_hi[N] = {};
   for (int i = 0; i < N; ++i) {
     for (int j = 0; j < N; ++j) {
       stop_lo[j] = j == i ? 0.0f : lo[j];
