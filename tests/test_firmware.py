@@ -7,9 +7,11 @@ tools/bootstrap.sh installs the toolchain (gcc-arm-none-eabi, newlib, qemu-syste
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -17,6 +19,12 @@ import pytest
 from conftest import AIRFRAMES, REPO
 from mixer_py import load_airframe, mixer_tables
 from mixer_py.tables import cpp_header
+
+_SPEC = importlib.util.spec_from_file_location("stack_usage", REPO / "tools" / "stack_usage.py")
+assert _SPEC is not None and _SPEC.loader is not None
+stack_usage = importlib.util.module_from_spec(_SPEC)
+sys.modules["stack_usage"] = stack_usage  # (its dataclasses look their module up)
+_SPEC.loader.exec_module(stack_usage)
 
 FIRMWARE = REPO / "firmware"
 TOOLCHAIN = FIRMWARE / "toolchain" / "cortex-m4f.cmake"
@@ -72,7 +80,25 @@ def run_target(elf: Path) -> dict[str, str]:
     done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=False,
                           timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stdout + done.stderr
-    return hashes(done.stdout + done.stderr)  # semihosting writes to QEMU's stderr
+    out = done.stdout + done.stderr  # semihosting writes to QEMU's stderr
+    check_stack(elf, out)
+    return hashes(out)
+
+
+def stack_bound(elf: Path) -> int:
+    """Bytes: the deepest chain below the firmware's mix_call (tools/stack_usage.py)."""
+    return int(stack_usage.worst_chain(elf, "::mix_call(").depth)
+
+
+def check_stack(elf: Path, out: str) -> None:
+    # Every case's measured stack (the firmware paints it: mix_vectors.cpp, stack_of_mix) is
+    # within the static bound of the image's disassembly, and both within the painted 16 KB:
+    # a frame the analysis missed, or a paint that no longer sees the calls, fails here.
+    cases = re.findall(r"^(\w+) [0-9a-f]{16}$", out, flags=re.MULTILINE)
+    used = dict(re.findall(r"^(\w+) stack (\d+) \d+$", out, flags=re.MULTILINE))
+    bound = stack_bound(elf)
+    assert cases and sorted(used) == sorted(cases), out
+    assert all(0 < int(b) <= bound < 16384 for b in used.values()), (used, bound)
 
 
 def run_host(tmp: Path, name: str, extra: tuple[str, ...] = ()) -> dict[str, str]:
@@ -134,6 +160,7 @@ def test_a_one_algorithm_image_links_it_alone_with_its_mixers_in_flash(tmp_path)
         elf = build_target(tmp_path, "octa_x", "-O2", algorithm)
         done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=True,
                               timeout=120)  # fmt: skip
+        check_stack(elf, done.stdout + done.stderr)
         found = dict(re.findall(r"^(\w+) ([0-9a-f]{16})$", done.stdout + done.stderr,
                                 flags=re.MULTILINE))  # fmt: skip
         expected = ["clip"] if algorithm == "Clip" else ["px4_airmode0", "px4_airmode1",
@@ -162,6 +189,7 @@ def test_the_prioritized_image_holds_its_mixer_in_flash_and_no_set_up(name, tmp_
     elf = build_target(tmp_path, name, "-O2", "Prioritized")
     done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=True,
                           timeout=120)  # fmt: skip
+    check_stack(elf, done.stdout + done.stderr)
     found = dict(re.findall(r"^(\w+) ([0-9a-f]{16})$", done.stdout + done.stderr,
                             flags=re.MULTILINE))  # fmt: skip
     assert found == {"prioritized": run_host(tmp_path, name)["prioritized"]}
@@ -194,3 +222,40 @@ def test_the_clip_image_runs_the_m4_clip_cycle(tmp_path):
         assert mean is not None, out
         counts[optimize] = int(mean.group(1))
     assert counts["-O2"] < counts["-O2;-DMIXER_PORTABLE_ONLY"], counts
+
+
+CHAIN_PROGRAM = """
+volatile int sink;
+__attribute__((noinline)) void leaf(int n) { volatile char big[200]; big[n] = 1; sink = big[3]; }
+__attribute__((noinline)) void middle(int n) { volatile int a[10]; a[n] = n; leaf(a[2]); }
+__attribute__((noinline)) void other(int n) { volatile int a[4]; a[n] = n; sink = a[1]; }
+extern "C" void start_a(int n) { if (n) middle(n); else other(n); sink = 0; }
+__attribute__((noinline)) int again(int n);
+__attribute__((noinline)) int back(int n) { volatile int a[2]; a[0] = n; return again(a[0]); }
+__attribute__((noinline)) int again(int n) { return n > 0 ? back(n - 1) + 1 : 0; }
+extern "C" int start_b(int n) { return again(n); }
+"""
+
+
+def test_the_stack_bound_is_the_deepest_chain_of_frames(tmp_path):
+    # tools/stack_usage.py on a program whose frames GCC itself reports (-fstack-usage):
+    # each function's frame read from the disassembly is GCC's; start_a's bound is its frame
+    # and leaf's, middle's not stacked (middle calls leaf as a tail call, after popping its
+    # frame: at -O2 GCC does), nor other's (the shallower branch); a recursion has no bound.
+    source = tmp_path / "chain.cpp"
+    source.write_text(CHAIN_PROGRAM)
+    elf = tmp_path / "chain.elf"
+    subprocess.run(["arm-none-eabi-g++", "-mcpu=cortex-m4", "-mthumb", "-O2", "-fstack-usage",
+                    "-nostdlib", "-Wl,-e,start_a", str(source), "-o", str(elf)], check=True,
+                   cwd=tmp_path)  # fmt: skip
+    su = "".join(p.read_text() for p in tmp_path.glob("*.su"))  # (GCC names it after -o)
+    frames = {m.group(1): int(m.group(2)) for m in re.finditer(r" (\w+)\([^\t]*\)\t(\d+)", su)}
+    table = stack_usage.functions(elf)
+    assert {name.split("(")[0]: f.frame for name, f in table.items()} == frames
+    assert "leaf(int)" in table["middle(int)"].tail_calls
+    chain = stack_usage.worst_chain(elf, "start_a")
+    assert [name for name, _ in chain.path] == ["start_a", "leaf(int)"]
+    assert chain.depth == frames["start_a"] + frames["leaf"] == 208
+    assert not chain.indirect
+    with pytest.raises(ValueError, match="recursion"):
+        stack_usage.worst_chain(elf, "start_b")

@@ -9,8 +9,10 @@ file in firmware/), per airframe and algorithm, measured under qemu-system-arm.
   address: a constructor's C1 and C2 names share one body); .rodata, .data, .bss are the
   test firmware's sections less those of the same firmware with no mixer call
   (MIXER_NO_MIX): the tables and the constexpr Mixers, no start-up code;
-- stack: the largest -fstack-usage frame among the mixer's own functions (a frame of a
-  function the compiler inlined is counted in its caller);
+- stack of one mix call (firmware/src/mix_vectors.cpp's mix_call, out of line, and all it
+  calls): the bound is the deepest call chain in the linked image (tools/stack_usage.py,
+  from the disassembly: every path, the rare ones the vectors never take included); the
+  measured figure is the deepest the vectors reached, by painting the stack under QEMU;
 - instructions per mix: mean and worst over the 400 test vectors (half with a stopped
   rotor), counted with qemu -icount shift=0 (one instruction per virtual ns) and SysTick;
 - microseconds at 168 MHz, taking one instruction per cycle (an estimate: the Cortex-M4
@@ -30,7 +32,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
-from test_firmware import AIRFRAME_NAMES, QEMU, build_target  # noqa: E402
+from test_firmware import AIRFRAME_NAMES, QEMU, build_target, stack_bound  # noqa: E402
 
 CLOCK_MHZ = 168.0
 
@@ -62,22 +64,14 @@ def sections(elf: Path) -> dict[str, int]:
     return {name: int(found.get(name, 0)) for name in ("text", "rodata", "data", "bss")}
 
 
-def mixer_stack(build: Path) -> int:
-    frames = []
-    for su in build.rglob("*.su"):
-        for line in su.read_text().splitlines():
-            where, size, _kind = line.rsplit("\t", 2)
-            if "/cpp/include/mixer/" in where:  # the library's own functions only
-                frames.append(int(size))
-    return max(frames, default=0)
-
-
-def instructions(elf: Path) -> dict[str, tuple[int, int]]:
+def measured(elf: Path, what: str) -> dict[str, tuple[int, int]]:
+    """Per case, the two numbers of the firmware's "<case> <what> <a> <b>" lines under QEMU:
+    instructions (mean, worst) or stack (bytes, the vector that reached it)."""
     done = subprocess.run([*QEMU, str(elf)], capture_output=True, text=True, check=True,
                           timeout=120)  # fmt: skip
     out = done.stdout + done.stderr  # semihosting writes to QEMU's stderr
-    return {name: (int(mean), int(worst)) for name, mean, worst in
-            re.findall(r"^(\w+) instructions (\d+) (\d+)$", out, flags=re.MULTILINE)}  # fmt: skip
+    return {name: (int(a), int(b)) for name, a, b in
+            re.findall(rf"^(\w+) {what} (\d+) (\d+)$", out, flags=re.MULTILINE)}  # fmt: skip
 
 
 # (image, what it links): MIXER_ALGORITHM of the build ("" = all algorithms).
@@ -100,7 +94,12 @@ def report() -> str:
         "the compiler runs their set-up, and no image links it.",
         "`tests/test_firmware.py` checks that the outputs are bit-identical to the host's.",
         "",
-        "| airframe | links | case | .text | .rodata | .data | .bss | stack (B) | instructions per"
+        "Stack: of one mix call, the bound over every path (the deepest call chain of the",
+        "image's disassembly, `tools/stack_usage.py`) / the deepest the vectors reached",
+        "(the stack painted, under QEMU). Target: 256 B.",
+        "",
+        "| airframe | links | case | .text | .rodata | .data | .bss | stack (B), bound / measured"
+        " | instructions per"
         " mix, mean / worst | us at 168 MHz, mean / worst |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -112,11 +111,13 @@ def report() -> str:
                 size = sections(elf)
                 own = {k: size[k] - base[k] for k in size}
                 own["text"] = mixer_text(elf)
-                stack = mixer_stack(elf.parent)
-                for case, (mean, worst) in instructions(elf).items():
+                bound = stack_bound(elf)
+                stack = measured(elf, "stack")
+                for case, (mean, worst) in measured(elf, "instructions").items():
                     lines.append(
                         f"| {name} | {links} | {case} | {own['text']} | {own['rodata']} |"
-                        f" {own['data']} | {own['bss']} | {stack} | {mean} / {worst} |"
+                        f" {own['data']} | {own['bss']} | {bound} / {stack[case][0]} |"
+                        f" {mean} / {worst} |"
                         f" {mean / CLOCK_MHZ:.1f} / {worst / CLOCK_MHZ:.1f} |"
                     )
     return "\n".join(lines) + "\n"

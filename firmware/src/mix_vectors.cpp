@@ -4,9 +4,11 @@
 // stopped rotor) through a generated table (MIXER_TABLES, from the header given with
 // -include) and prints one line "<algorithm> <hash>" with an FNV-1a hash of every result
 // field; host and target lines must be equal. On the target it also prints, per algorithm,
-// "<algorithm> cycles <mean> <worst>": instructions per mix under `qemu -icount shift=0`
-// (1 ns per instruction), from the SysTick counter over kRepeats back-to-back mixes of one
-// vector, less an empty loop's cost. MIXER_NO_MIX builds the harness alone (a size baseline).
+// "<algorithm> instructions <mean> <worst>": instructions per mix under `qemu -icount
+// shift=0` (1 ns per instruction), from the SysTick counter over kRepeats back-to-back mixes
+// of one vector, less an empty loop's cost; and "<algorithm> stack <bytes> <vector>": the
+// deepest stack of one mix call over the vectors and the first vector that reached it
+// (painted words, stack_of_mix). MIXER_NO_MIX builds the harness alone (a size baseline).
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -140,19 +142,56 @@ std::uint32_t ticks_of(const FirmwareMixer& mix, mixer::MixerState<kRotors>& sta
 }
 #endif
 
-// The test vectors through `mix`; prints the hash line (and on the target the instructions).
+// One mix call, out of line: its frame (Mixer::mix and what the compiler inlined into it) and
+// those of its callees are the stack of a mix call, measured below and bounded statically by
+// tools/firmware_report.py from this function's node of the call graph.
+__attribute__((noinline)) void mix_call(const FirmwareMixer& mix, mixer::MixerState<kRotors>& state,
+                                        const float (&command)[kAxes],
+                                        mixer::MixResult<kRotors, kAxes>& out) {
+  mix.mix(state, command, 0.0025f, out);
+}
+
+#if defined(MIXER_TARGET)
+// The stack one mix call used, in bytes: the words below this function's stack pointer are
+// painted, mix_call runs, and the lowest word no longer painted is as deep as it went (a
+// word written with the paint value itself would be missed: 1 in 2^32 per word).
+constexpr std::uint32_t kPaint = 0x5AC3E17Bu;
+constexpr int kPaintWords = 4096;  // 16 KB below the caller: far more than any mix needs
+
+__attribute__((noinline)) std::uint32_t stack_of_mix(const FirmwareMixer& mix,
+                                                     mixer::MixerState<kRotors>& state,
+                                                     const float (&command)[kAxes],
+                                                     mixer::MixResult<kRotors, kAxes>& out) {
+  std::uint32_t* sp;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  volatile std::uint32_t* const bottom = sp - kPaintWords;  // volatile: no memset call here
+  for (int i = 0; i < kPaintWords; ++i) bottom[i] = kPaint;
+  mix_call(mix, state, command, out);
+  int untouched = 0;
+  while (untouched < kPaintWords && bottom[untouched] == kPaint) ++untouched;
+  return 4u * static_cast<std::uint32_t>(kPaintWords - untouched);
+}
+#endif
+
+// The test vectors through `mix`; prints the hash line (and on the target the instructions
+// and the stack).
 void run_case(const Case& c, const FirmwareMixer& mix) {
   mixer::MixerState<kRotors> state;
   mixer::MixResult<kRotors, kAxes> out{};
   std::uint64_t hash = result_hash::kStart;
 #if defined(MIXER_TARGET)
-  std::uint64_t total = 0u, worst = 0u;
+  std::uint64_t total = 0u, worst = 0u, stack = 0u, deepest = 0u;
 #endif
   for (int k = 0; k < kVectors; ++k) {
     state.stopped[1 % kRotors] = k >= kVectors / 2;  // the second half: rotor 1 failed
     float command[kAxes];
     command_of(k, command);
-    mix.mix(state, command, 0.0025f, out);
+#if defined(MIXER_TARGET)
+    const std::uint64_t used = stack_of_mix(mix, state, command, out);
+    if (used > stack) stack = used, deepest = static_cast<std::uint64_t>(k);
+#else
+    mix_call(mix, state, command, out);
+#endif
     hash = result_hash::add(hash, out);
 #if defined(MIXER_TARGET)
     mixer::MixResult<kRotors, kAxes> scratch{};
@@ -166,6 +205,7 @@ void run_case(const Case& c, const FirmwareMixer& mix) {
   print_line(c.name, " ", hash, 0u, true);
 #if defined(MIXER_TARGET)
   print_line(c.name, " instructions ", total / kVectors, worst, false);
+  print_line(c.name, " stack ", stack, deepest, false);
 #endif
 }
 

@@ -27,7 +27,14 @@ template <int R, int C>
 struct Simplex {
   static_assert(R >= 1 && R <= kMaxAxes && C > R, "tableau of at most 6 rows");
   float t[R][C];        // B^-1 A
-  float a[R][C];        // A itself (rows signed as phase 1 set them), for simplex_refactor
+  // A itself, for simplex_refactor: not stored (R x C floats of stack) but rebuilt from
+  // what the LP was loaded from (simplex_a): row i is sign[i] (as phase 1 set it) times the
+  // table's e[0..motors)[e_column[i]], then value[i] in column at[i] and 0 in the others
+  // before `artificial`; then the artificials' identity.
+  const float (*e)[R] = nullptr;
+  std::int8_t e_column[R], at[R];
+  float value[R], sign[R];
+  int motors = 0;
   float x[C];           // every variable's value
   float lb[C];          // bounds (a fixed variable has lb == ub)
   float ub[C];
@@ -185,14 +192,6 @@ bool simplex_minimize(Simplex<R, C>& s, const float (&cost)[C]) {
     --s.left;
     bland |= !(simplex_step(s, q, direction) > 0.0f);
   }
-}
-
-// Minimizes (sense = 1) or maximizes (sense = -1) the one variable x[column].
-template <int R, int C>
-bool simplex_optimize(Simplex<R, C>& s, int column, float sense) {
-  float cost[C] = {};
-  cost[column] = sense;
-  return simplex_minimize(s, cost);
 }
 
 MIXER_FP_STRICT_END

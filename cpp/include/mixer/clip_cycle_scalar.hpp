@@ -59,15 +59,18 @@ MIXER_INLINE void start_partials(float (&even)[M], float (&odd)[M]) {
   }
 }
 
-// allocation_feedback for axis j from the even and odd partial sums.
+// allocation_feedback for axis j from the even and odd partial sums. sanitized and demand
+// are read first: they may be result's achieved and unallocated (CycleArray, result.hpp).
 template <int N, int M>
 MIXER_INLINE void feedback_axis(int j, float even, float odd, const float (&sanitized)[M],
                                 const float (&demand)[M], MixResult<N, M>& result) {
+  const float s = sanitized[j];
+  const float d = demand[j];
   const float sum = even + odd;
   result.achieved[j] = sum;
-  result.unallocated[j] = demand[j] - sum;
-  const bool above = sanitized[j] > sum + kSaturationTolerance;
-  const bool below = sanitized[j] < sum - kSaturationTolerance;
+  result.unallocated[j] = d - sum;
+  const bool above = s > sum + kSaturationTolerance;
+  const bool below = s < sum - kSaturationTolerance;
   result.saturation[j] = static_cast<std::int8_t>(above ? 1 : (below ? -1 : 0));
 }
 

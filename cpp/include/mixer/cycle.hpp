@@ -93,12 +93,12 @@ MIXER_INLINE void finish_cycle(const PreparedTables<N, M, P>& p, const float (&y
                                MixerState<N>& state, bool any_stopped,
                                const float (&sanitized)[M], const float (&demand)[M],
                                MixResult<N, M>& result) {
-  // f = 0: the thrust is y itself (no copy).
-  alignas(16) float curve[N];
+  // f = 0: the thrust is y itself (no copy); else t(y), without SIMD in result.thrust.
+  CycleArray<N, kNoSimd> curve(result.thrust);
   if (p.nonlinear) {
-    thrust_from_commands(y, p.config.thrust_model_factor, curve);
+    thrust_from_commands(y, p.config.thrust_model_factor, curve.values);
   }
-  const float(&thrust)[N] = p.nonlinear ? curve : y;
+  const float(&thrust)[N] = p.nonlinear ? curve.values : y;
 #if !defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
   // No SIMD (a Cortex-M): the same in one unrolled pass (finish_scalar.hpp), or in a
   // rolled one for a rare cycle (clip_cycle_scalar.hpp: less flash).
@@ -149,8 +149,8 @@ MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>&
   // A stopped motor's limits are lo = hi = 0 (section 4.4). Only the prioritized allocator
   // needs them as such (they are constraints of its LP); clip and px4 give the same outputs
   // from the running limits, as stopped_to_zero below sets the motor's command to +0.
-  alignas(16) float stopped_lo[L::kPrioritized ? N : 1];
-  alignas(16) float stopped_hi[L::kPrioritized ? N : 1];
+  alignas(kLocalAlign) float stopped_lo[L::kPrioritized ? N : 1];
+  alignas(kLocalAlign) float stopped_hi[L::kPrioritized ? N : 1];
   bool stopped_limits = false;
   if constexpr (L::kPrioritized) {
     stopped_limits = stopped && runs<L>(p.config, Algorithm::Prioritized);
@@ -165,7 +165,7 @@ MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>&
                                          : &p.limits.hi);
   // y's address is never passed to a call, so the compiler knows that nothing aliases it
   // and vectorizes the loops that write it.
-  alignas(16) float y[N];
+  alignas(kLocalAlign) float y[N];
   flags |= algorithm_outputs<L>(p, demand, lo, hi, y);
   if (p.nonlinear) {
     commands_from_thrust(y, p.limits, p.config.thrust_model_factor);
@@ -176,7 +176,8 @@ MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>&
   if (p.slew_on && state.initialised) {
     const float step = slew_step(p.config.slew_rate, dt);
     if (step > 0.0f) {
-      flags |= slew_commands(step, state, stopped, y) ? kFlagSlewLimited : 0u;
+      CycleArray<N, kNoSimd> target(result.outputs);  // the commands before the limit
+      flags |= slew_commands(step, state, stopped, y, target.values) ? kFlagSlewLimited : 0u;
     }
   }
   MIXER_UNROLL_SCALAR  // (or finish_m4 copies y: kFinishM4Previous)
@@ -189,11 +190,10 @@ MIXER_INLINE void mix_sanitized(const PreparedTables<N, M, P>& p, MixerState<N>&
 template <typename L, int N, int M, bool P>
 MIXER_INLINE void mix_cycle(const PreparedTables<N, M, P>& p, MixerState<N>& state,
                             const float (&command)[M], float dt, MixResult<N, M>& result) {
-  alignas(16) float sanitized[M];
-  alignas(16) float demand[M];
+  CycleArray<M, kKeepInResult<M>> sanitized(result.achieved), demand(result.unallocated);
   const std::uint32_t flags = p.config_flags | sanitize_general<L::only(Algorithm::Clip)>(
-                                                  command, p.index.lower, sanitized, demand);
-  mix_sanitized<L>(p, state, sanitized, demand, flags, dt, result);
+      command, p.index.lower, sanitized.values, demand.values);
+  mix_sanitized<L>(p, state, sanitized.values, demand.values, flags, dt, result);
 }
 
 MIXER_FP_STRICT_END

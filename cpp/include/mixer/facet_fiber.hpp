@@ -12,6 +12,7 @@
 #include "mixer/fp_strict.hpp"
 #include "mixer/small_solve.hpp"
 #include "mixer/zonotope.hpp"
+#include "mixer/zonotope_bounds.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -24,9 +25,9 @@ namespace detail {
 // The slabs of E alone that a touches (at most kMaxTouched, else -1): slab[t], and top[t]
 // when at the upper bound. A flat slab (lower = upper: the padding, or a failed face)
 // holds nothing and is skipped.
-template <int N>
-int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                  const float (&a)[4], int (&slab)[kMaxTouched], bool (&top)[kMaxTouched]) {
+template <int N, class Bounds>
+int touched_slabs(const ZonotopeFacets<N>& z, const Bounds bounds, const float (&a)[4],
+                  int (&slab)[kMaxTouched], bool (&top)[kMaxTouched]) {
   int count = 0;
   for (int k = z.begin[1]; k < z.begin[2]; k += 4) {
     int mask_top = 0, mask_bottom = 0;
@@ -34,8 +35,8 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
     const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
                          _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
     const __m128 na = dot4<15u>(n, a), tol = _mm_set1_ps(kTouching);
-    mask_top = _mm_movemask_ps(_mm_cmple_ps(_mm_sub_ps(_mm_loadu_ps(upper + k), na), tol));
-    mask_bottom = _mm_movemask_ps(_mm_cmple_ps(_mm_sub_ps(na, _mm_loadu_ps(lower + k)), tol));
+    mask_top = _mm_movemask_ps(_mm_cmple_ps(_mm_sub_ps(bounds.high4(k), na), tol));
+    mask_bottom = _mm_movemask_ps(_mm_cmple_ps(_mm_sub_ps(na, bounds.low4(k)), tol));
 #else
     // a slab a* touches is rare: one branch per bound (a vcmp, vmrs, branch on Thumb-2)
     // skips the bits of the others
@@ -43,7 +44,7 @@ int touched_slabs(const ZonotopeFacets<N>& z, const float* lower, const float* u
     for (int q = 0; q < 4; ++q) {
       const float n[4] = {z.n[0][k + q], z.n[1][k + q], z.n[2][k + q], z.n[3][k + q]};
       const float na = dot1<15u>(n, a);
-      const float to_top = upper[k + q] - na, to_bottom = na - lower[k + q];
+      const float to_top = bounds.high(k + q) - na, to_bottom = na - bounds.low(k + q);
       if (__builtin_expect(to_top <= kTouching || to_bottom <= kTouching, 0)) {
         mask_top |= (to_top <= kTouching) << q;
         mask_bottom |= (to_bottom <= kTouching) << q;
@@ -121,15 +122,15 @@ bool nearest_on_line(const float* const (&g)[4], const int (&free)[4], const flo
 // slabs leave at most 4 motors free: 3 are fixed by E u = a, and 4 (a face with four
 // motors in one 3-space: symmetric frames) span a line, on which the nearest point to
 // target (P a*) within the limits is the answer. False (u untouched, u may be target)
-// otherwise. lower, upper: the slabs' bounds (z's own: for z's limits, lo and hi are those).
-template <int N>
-bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                 const float (&a)[4], const float (&target)[N], const float (&lo)[N],
-                 const float (&hi)[N], float (&u)[N]) {
+// otherwise. bounds: the slabs' (z's own: for z's limits, lo and hi are those).
+template <int N, class Bounds>
+bool facet_fiber(const ZonotopeFacets<N>& z, const Bounds bounds, const float (&a)[4],
+                 const float (&target)[N], const float (&lo)[N], const float (&hi)[N],
+                 float (&u)[N]) {
   static_assert(N <= 16, "motor bits in std::uint16_t");
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
   // held there, whatever a slab says: for z's own bounds (its limits), z's cached bits
-  const unsigned stopped = lower == z.lower ? z.stopped : detail::equal_motors(lo, hi);
+  const unsigned stopped = own_bounds(z, bounds) ? z.stopped : detail::equal_motors(lo, hi);
 #else
   unsigned stopped = 0u;  // equal_motors' bits, a branch per motor (a stopped one is rare; z's
   // cached bits cost more on the Cortex-M4's failed-rotor vectors than they save)
@@ -139,7 +140,7 @@ bool facet_fiber(const ZonotopeFacets<N>& z, const float* lower, const float* up
 #endif
   int slab[kMaxTouched];
   bool top[kMaxTouched];
-  const int touched = detail::touched_slabs(z, lower, upper, a, slab, top);
+  const int touched = detail::touched_slabs(z, bounds, a, slab, top);
   if (touched <= 0) return false;  // none (a* inside Z), or more than kMaxTouched
   const unsigned live = ~stopped;
   unsigned at_hi = 0u, at_lo = 0u;  // held by the touched slabs (zonotope.hpp's motor bits)

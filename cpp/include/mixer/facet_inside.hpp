@@ -71,9 +71,9 @@ MIXER_INLINE unsigned equal_motors(const float (&lo)[N], const float (&hi)[N]) {
 // 1's first test, the common saturated case, with no ratio taken); else miss = the slab it
 // failed at (portable loop only: SSE2 reads the class whole). A slab that does not bound is
 // tested as well: a false only sends the level to the ratios (attitude_scale).
-template <unsigned kV, bool kYaw, bool kThrust, int N>
-MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                              const FacetRay& r, int from, int to, int& miss) {
+template <unsigned kV, bool kYaw, bool kThrust, int N, class Bounds>
+MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const Bounds& bounds, const FacetRay& r,
+                              int from, int to, int& miss) {
   const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as facet_interval
   const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
@@ -81,7 +81,7 @@ MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, co
   __m128 out = _mm_setzero_ps();
   for (int k = from; k < to; k += 4) {
     __m128 n[4], l, h;
-    widened_slabs4<kYaw, kThrust>(z, lower, upper, widen_lo, widen_hi, yaw, th, k, n, l, h);
+    widened_slabs4<kYaw, kThrust>(z, bounds, widen_lo, widen_hi, yaw, th, k, n, l, h);
     const __m128 nv = dot4<kV>(n, r.v);
     out = _mm_or_ps(out, _mm_or_ps(_mm_cmplt_ps(nv, l), _mm_cmpgt_ps(nv, h)));
   }
@@ -90,7 +90,7 @@ MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const float* lower, co
 #else
   for (int k = from; k < to; ++k) {
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
-    float l = lower[k], h = upper[k];
+    float l = bounds.low(k), h = bounds.high(k);
     if constexpr (kYaw) l = l - r.yaw * widen_lo[k], h = h - r.yaw * widen_hi[k];
     if constexpr (kThrust) l = l - r.t_hi * z.thrust_pos[k], h = h - r.t_hi * z.thrust_neg[k];
     const float nv = dot1<kV>(n, r.v);
@@ -112,16 +112,16 @@ inline constexpr bool kMissTold = true, kSureThrust = false;
 #endif
 
 // The least ratio of level 1's ray r (f = 0, v = d_att) over the slabs from `from` on.
-template <int N>
-MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const float* lower,
-                                  const float* upper, const FacetRay& r, int from) {
+template <int N, class Bounds>
+MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const Bounds& bounds,
+                                  const FacetRay& r, int from) {
   const int* b = z.begin;  // the classes: with e_yaw, E alone, with e_thrust, with both
   const auto at = [from](int start) { return kMissTold && from > start ? from : start; };
   LambdaRange range;
-  facet_interval<0u, kRollPitch, false, true, false>(z, lower, upper, r, at(b[0]), b[1], range);
-  facet_interval<0u, kRollPitch, true, true, false>(z, lower, upper, r, at(b[1]), b[2], range);
-  facet_interval<0u, kRollPitch, true, false, false>(z, lower, upper, r, at(b[2]), b[3], range);
-  facet_interval<0u, kRollPitch, false, false, false>(z, lower, upper, r, at(b[3]), b[4], range);
+  facet_interval<0u, kRollPitch, false, true, false>(z, bounds, r, at(b[0]), b[1], range);
+  facet_interval<0u, kRollPitch, true, true, false>(z, bounds, r, at(b[1]), b[2], range);
+  facet_interval<0u, kRollPitch, true, false, false>(z, bounds, r, at(b[2]), b[3], range);
+  facet_interval<0u, kRollPitch, false, false, false>(z, bounds, r, at(b[3]), b[4], range);
   float lo, hi;
   range.read(lo, hi);
   return hi;
@@ -132,18 +132,18 @@ MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const float* lower
 // for n.v > 0, and so for < 0) has h fl(1/n.v) >= 1 - 2^-24 as rounded, so a least ratio
 // below that is every slab's; at or above it (one rounding to within an ulp of 1) all are
 // read, as the ratios alone would: bit for bit the same s_att.
-template <int N>
-MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const float* lower,
-                                  const float* upper, const FacetRay& r) {
+template <int N, class Bounds>
+MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const Bounds& bounds,
+                                  const FacetRay& r) {
   const int* b = z.begin;
   int k = b[0];  // the first slab not seen to hold
-  if (facet_holds<kRollPitch, false, true>(z, lower, upper, r, b[0], b[1], k) &&
-      facet_holds<kRollPitch, true, true>(z, lower, upper, r, b[1], b[2], k) &&
-      facet_holds<kRollPitch, true, false>(z, lower, upper, r, b[2], b[3], k) &&
-      facet_holds<kRollPitch, false, false>(z, lower, upper, r, b[3], b[4], k))
+  if (facet_holds<kRollPitch, false, true>(z, bounds, r, b[0], b[1], k) &&
+      facet_holds<kRollPitch, true, true>(z, bounds, r, b[1], b[2], k) &&
+      facet_holds<kRollPitch, true, false>(z, bounds, r, b[2], b[3], k) &&
+      facet_holds<kRollPitch, false, false>(z, bounds, r, b[3], b[4], k))
     return 1.0f;
-  float hi = attitude_ratio(z, lower, upper, r, k);
-  if (kMissTold && !(hi < 0.99999994f) && k != b[0]) hi = attitude_ratio(z, lower, upper, r, b[0]);
+  float hi = attitude_ratio(z, bounds, r, k);
+  if (kMissTold && !(hi < 0.99999994f) && k != b[0]) hi = attitude_ratio(z, bounds, r, b[0]);
   return clamp_value(hi, 0.0f, 1.0f);
 }
 
@@ -152,9 +152,9 @@ MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const float* lower
 // touching: x within kTouching of one bound of a slab (facet_fiber.hpp's touched_slabs, the
 // same test): false, x is inside Z and the tie-break has no face to read. kSure: with
 // kSureInside to spare at both bounds (the padding's zero normals not tested), no touching.
-template <unsigned kX, bool kSure, int N>
-bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* upper,
-                 const float (&x)[4], bool& touching) {
+template <unsigned kX, bool kSure, int N, class Bounds>
+MIXER_INLINE_ON_SIMD bool in_zonotope(const ZonotopeFacets<N>& z, const Bounds bounds,
+                                      const float (&x)[4], bool& touching) {
   int one = 0;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
   const __m128 tol = _mm_set1_ps(kTouching), sure = _mm_set1_ps(kSureInside);
@@ -162,7 +162,7 @@ bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* up
     const __m128 n[4] = {_mm_load_ps(&z.n[0][k]), _mm_load_ps(&z.n[1][k]),
                          _mm_load_ps(&z.n[2][k]), _mm_load_ps(&z.n[3][k])};
     const __m128 nx = dot4<kX>(n, x);
-    __m128 l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+    __m128 l = bounds.low4(k), h = bounds.high4(k);
     if constexpr (kSure) l = _mm_add_ps(l, sure), h = _mm_sub_ps(h, sure);
     const __m128 out = _mm_or_ps(_mm_cmplt_ps(nx, l), _mm_cmpgt_ps(nx, h));
     const int m = _mm_movemask_ps(out);  // kSure: not the padding's lanes, from e_end on
@@ -176,7 +176,7 @@ bool in_zonotope(const ZonotopeFacets<N>& z, const float* lower, const float* up
   for (int k = z.begin[1]; k < z.e_end; ++k) {  // (the padding: in, touching none)
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
     const float nx = dot1<kX>(n, x);
-    float l = lower[k], h = upper[k];
+    float l = bounds.low(k), h = bounds.high(k);
     if constexpr (kSure) l = l + kSureInside, h = h - kSureInside;
     if (nx < l || nx > h) return false;
     if constexpr (!kSure) one |= (h - nx <= kTouching) != (nx - l <= kTouching);

@@ -90,13 +90,12 @@ MIXER_INLINE float dot1(const float (&n)[4], const float (&w)[4], float sum = 0.
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
 // Slabs [k, k + 4): their normals n and bounds [l, h] widened by the free segments (-n_yaw y
 // over the yaw one, -n_t t over [0, t_hi]): what facet_interval and facet_holds both read.
-template <bool kYaw, bool kThrust, int N>
-MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const float* lower,
-                                 const float* upper, const float* widen_lo,
-                                 const float* widen_hi, __m128 yaw, __m128 th, int k,
-                                 __m128 (&n)[4], __m128& l, __m128& h) {
+template <bool kYaw, bool kThrust, int N, class Bounds>
+MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const Bounds& bounds,
+                                 const float* widen_lo, const float* widen_hi, __m128 yaw,
+                                 __m128 th, int k, __m128 (&n)[4], __m128& l, __m128& h) {
   for (int j = 0; j < 4; ++j) n[j] = _mm_load_ps(&z.n[j][k]);
-  l = _mm_loadu_ps(lower + k), h = _mm_loadu_ps(upper + k);
+  l = bounds.low4(k), h = bounds.high4(k);
   if constexpr (kYaw) {
     l = _mm_sub_ps(l, _mm_mul_ps(yaw, _mm_load_ps(widen_lo + k)));
     h = _mm_sub_ps(h, _mm_mul_ps(yaw, _mm_load_ps(widen_hi + k)));
@@ -107,23 +106,24 @@ MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const float* lower,
   }
 }
 #else
-// Slab k of facet_interval's portable loop: b, the bound lambda's upper end meets and its
-// yaw and thrust widening, then the same for the lower end (upper, widen_hi, thrust_neg, lower,
-// widen_lo, thrust_pos for n.v > 0, as the lane's max(x, y) of the SSE2 loop: l <= h; the
-// other way round for n.v < 0). The SSE2 loop's operations in its order: equal bit for bit.
-template <unsigned kF, bool kYaw, bool kThrust, bool kLow>
-MIXER_INLINE void slab_ratio(const float* const (&b)[6], const FacetRay& r, int k,
-                             const float (&n)[4], float inv, float& lam_lo, float& lam_hi) {
-  float h = b[0][k];
-  if constexpr (kYaw) h = h - r.yaw * b[1][k];
-  if constexpr (kThrust) h = h - r.t_hi * b[2][k];
+// Slab k of facet_interval's portable loop: the bound lambda's upper end meets and b, its
+// yaw and thrust widening, then the same for the lower end (kUp, n.v > 0: upper, widen_hi,
+// thrust_neg, lower, widen_lo, thrust_pos, as the lane's max(x, y) of the SSE2 loop: l <= h;
+// the other way round for n.v < 0). The SSE2 loop's operations in its order: equal bit for bit.
+template <unsigned kF, bool kYaw, bool kThrust, bool kLow, bool kUp, class Bounds>
+MIXER_INLINE void slab_ratio(const Bounds& bounds, const float* const (&b)[4], const FacetRay& r,
+                             int k, const float (&n)[4], float inv, float& lam_lo,
+                             float& lam_hi) {
+  float h = kUp ? bounds.high(k) : bounds.low(k);
+  if constexpr (kYaw) h = h - r.yaw * b[0][k];
+  if constexpr (kThrust) h = h - r.t_hi * b[1][k];
   const float nf = kF != 0u ? dot1<kF>(n, r.f) : 0.0f;
   if constexpr (kF != 0u) h = h - nf;
   lam_hi = lane_min(h * inv, lam_hi);
   if constexpr (kLow) {
-    float l = b[3][k];
-    if constexpr (kYaw) l = l - r.yaw * b[4][k];
-    if constexpr (kThrust) l = l - r.t_hi * b[5][k];
+    float l = kUp ? bounds.low(k) : bounds.high(k);
+    if constexpr (kYaw) l = l - r.yaw * b[2][k];
+    if constexpr (kThrust) l = l - r.t_hi * b[3][k];
     if constexpr (kF != 0u) l = l - nf;
     lam_lo = lane_max(l * inv, lam_lo);
   }
@@ -137,10 +137,9 @@ MIXER_INLINE void slab_ratio(const float* const (&b)[6], const FacetRay& r, int 
 // nonzero (kF = 0: f = 0); kYaw, kThrust: the segments that widen this class (a class
 // orthogonal to e_yaw has n_yaw = 0 exactly: nothing to widen); kLow: lambda_lo wanted
 // (else untouched: a scale's level reads only how far it may rise).
-template <unsigned kF, unsigned kV, bool kYaw, bool kThrust, bool kLow, int N>
-MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
-                                 const float* upper, const FacetRay& r, int from, int to,
-                                 LambdaRange& range) {
+template <unsigned kF, unsigned kV, bool kYaw, bool kThrust, bool kLow, int N, class Bounds>
+MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const Bounds& bounds,
+                                 const FacetRay& r, int from, int to, LambdaRange& range) {
   const float eps = kParallelRay * r.v_norm;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
   // max of n_yaw y over the segment: yaw n+ (yaw >= 0) or yaw n-; the min: the other
@@ -152,27 +151,27 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
   __m128 lam_lo = range.lo, lam_hi = range.hi;
   for (int k = from; k < to; k += 4) {
     __m128 n[4], l, h;
-    widened_slabs4<kYaw, kThrust>(z, lower, upper, widen_lo, widen_hi, yaw, th, k, n, l, h);
+    widened_slabs4<kYaw, kThrust>(z, bounds, widen_lo, widen_hi, yaw, th, k, n, l, h);
     if constexpr (kF != 0u) {
       const __m128 nf = dot4<kF>(n, r.f);
       l = _mm_sub_ps(l, nf);
       h = _mm_sub_ps(h, nf);
     }
-    __m128 bounds, inv;
+    __m128 bounding, inv;
     if constexpr (kV == kThrustOnly) {  // v = e_thrust (level 3): 1 / n.v as below, cached
-      inv = _mm_load_ps(&z.thrust_inv[k]), bounds = _mm_cmpneq_ps(inv, _mm_setzero_ps());
+      inv = _mm_load_ps(&z.thrust_inv[k]), bounding = _mm_cmpneq_ps(inv, _mm_setzero_ps());
     } else {
       const __m128 nv = dot4<kV>(n, r.v);
-      bounds = _mm_or_ps(_mm_cmpgt_ps(nv, eps_hi), _mm_cmplt_ps(nv, eps_lo));
-      inv = _mm_and_ps(bounds, _mm_div_ps(one, nv));
+      bounding = _mm_or_ps(_mm_cmpgt_ps(nv, eps_hi), _mm_cmplt_ps(nv, eps_lo));
+      inv = _mm_and_ps(bounding, _mm_div_ps(one, nv));
     }
     const __m128 x = _mm_mul_ps(l, inv), y = _mm_mul_ps(h, inv);
     if constexpr (kLow) {
-      lam_lo = _mm_max_ps(_mm_or_ps(_mm_and_ps(bounds, _mm_min_ps(x, y)),
-                                    _mm_andnot_ps(bounds, far_lo)), lam_lo);
+      lam_lo = _mm_max_ps(_mm_or_ps(_mm_and_ps(bounding, _mm_min_ps(x, y)),
+                                    _mm_andnot_ps(bounding, far_lo)), lam_lo);
     }
-    lam_hi = _mm_min_ps(_mm_or_ps(_mm_and_ps(bounds, _mm_max_ps(x, y)),
-                                  _mm_andnot_ps(bounds, far_hi)), lam_hi);
+    lam_hi = _mm_min_ps(_mm_or_ps(_mm_and_ps(bounding, _mm_max_ps(x, y)),
+                                  _mm_andnot_ps(bounding, far_hi)), lam_hi);
   }
   range.lo = lam_lo, range.hi = lam_hi;
 #else
@@ -181,14 +180,15 @@ MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const float* lower,
   float lam_lo = range.lo, lam_hi = range.hi;
   const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as in the loop above
   const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
-  const float* const up[6] = {upper, widen_hi, z.thrust_neg, lower, widen_lo, z.thrust_pos};
-  const float* const down[6] = {lower, widen_lo, z.thrust_pos, upper, widen_hi, z.thrust_neg};
+  const float* const up[4] = {widen_hi, z.thrust_neg, widen_lo, z.thrust_pos};
+  const float* const down[4] = {widen_lo, z.thrust_pos, widen_hi, z.thrust_neg};
   for (int k = from; k < to; ++k) {
     const float n[4] = {z.n[0][k], z.n[1][k], z.n[2][k], z.n[3][k]};
     const float nv = dot1<kV>(n, r.v);  // (a divide here: fewer instructions than a load)
-    if (nv > eps) slab_ratio<kF, kYaw, kThrust, kLow>(up, r, k, n, 1.0f / nv, lam_lo, lam_hi);
-    else if (nv < -eps) slab_ratio<kF, kYaw, kThrust, kLow>(down, r, k, n, 1.0f / nv, lam_lo,
-                                                             lam_hi);
+    if (nv > eps) slab_ratio<kF, kYaw, kThrust, kLow, true>(bounds, up, r, k, n, 1.0f / nv,
+                                                            lam_lo, lam_hi);
+    else if (nv < -eps) slab_ratio<kF, kYaw, kThrust, kLow, false>(bounds, down, r, k, n,
+                                                                   1.0f / nv, lam_lo, lam_hi);
   }
   range.lo = lam_lo, range.hi = lam_hi;
 #endif

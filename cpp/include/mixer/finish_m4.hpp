@@ -91,11 +91,12 @@ inline constexpr bool kFinishM4Previous =
   ".Lf4sl" #J "_%=:\n\torr r5, r5, #(0xff << (8 * " #J "))\n\tb .Lf4sc" #J "_%=\n\t"
 // After the motors (t: MixResult::achieved; the tolerance built in bnd): achieved = even +
 // odd and unallocated = demand - achieved (adjacent arrays: one vstm), the saturation signs.
+// demand and sanitized are loaded before that store: they may be those arrays (CycleArray, result.hpp).
 #define MIXER_F4_TAIL                                                                     \
   "vadd.f32 s0, s0, s4\n\tvadd.f32 s1, s1, s5\n\tvadd.f32 s2, s2, s6\n\t"                 \
   "vadd.f32 s3, s3, s7\n\tvldmia %[dem], {s8-s11}\n\tvsub.f32 s4, s8, s0\n\t"             \
   "vsub.f32 s5, s9, s1\n\tvsub.f32 s6, s10, s2\n\tvsub.f32 s7, s11, s3\n\t"               \
-  "vstmia %[t], {s0-s7}\n\tvldmia %[san], {s8-s11}\n\tmovw %[bnd], #%c[tlo]\n\t"        \
+  "vldmia %[san], {s8-s11}\n\tvstmia %[t], {s0-s7}\n\tmovw %[bnd], #%c[tlo]\n\t"        \
   "movt %[bnd], #%c[thi]\n\tvmov s12, %[bnd]\n\tmovs r5, #0\n\t"                      \
   MIXER_F4_SATURATION(0, 8) MIXER_F4_SATURATION(1, 9) MIXER_F4_SATURATION(2, 10)          \
   MIXER_F4_SATURATION(3, 11) "str r5, [%[t], #32]\n\tb .Lf4end_%=\n\t"                      \

@@ -55,12 +55,14 @@ MIXER_INLINE void finish_scalar(const float (&effectiveness_columns)[N][M],
     }
   }
   MIXER_UNROLL
-  for (int j = 0; j < M; ++j) {
+  for (int j = 0; j < M; ++j) {  // sanitized, demand read first: CycleArray (result.hpp)
+    const float s = sanitized[j];
+    const float d = demand[j];
     const float sum = even[j] + odd[j];  // odd = +0 for N = 1, as effectiveness_times
     result.achieved[j] = sum;
-    result.unallocated[j] = demand[j] - sum;
-    const bool above = sanitized[j] > sum + kSaturationTolerance;
-    const bool below = sanitized[j] < sum - kSaturationTolerance;
+    result.unallocated[j] = d - sum;
+    const bool above = s > sum + kSaturationTolerance;
+    const bool below = s < sum - kSaturationTolerance;
     result.saturation[j] = static_cast<std::int8_t>(above ? 1 : (below ? -1 : 0));
   }
 }

@@ -12,6 +12,9 @@
 // feasible u0 is kept. No heap.
 #pragma once
 
+#include <cstdint>
+
+#include "mixer/dual_active_set.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/null_space.hpp"
 #include "mixer/square_root.hpp"
@@ -24,47 +27,7 @@ inline constexpr float kDependenceTolerance = 1e-4f;  // |z| below this (over |r
 inline constexpr float kNoStep = 3.0e38f;             // "infinite" step length
 inline constexpr float kRoundingViolation = 1e-5f;    // (over |row| per active row): met
 
-template <int N>
-struct DualActiveSet {
-  float row[2 * N][N];  // rows r: row[r] . w >= bound[r] (dim k); Z_i, then -Z_i
-  float bound[2 * N];
-  float norm[2 * N];
-  bool is_active[2 * N];
-  int active[N];        // the active rows, at most k
-  float mult[N];        // their multipliers (>= 0)
-  int size = 0;
-  int k = 0;
-};
-
 namespace detail {
-
-// r = (C_A C_A^T)^-1 C_A v by a Cholesky factor of the active rows' Gram matrix; false if
-// the rows are dependent (cannot happen: a dependent row is never added). v: dim k.
-template <int N>
-bool active_solve(const DualActiveSet<N>& q, const float (&v)[N], float (&r)[N]) {
-  float l[N][N] = {};
-  for (int a = 0; a < q.size; ++a) {
-    for (int b = 0; b <= a; ++b) {
-      float sum = 0.0f;
-      for (int c = 0; c < q.k; ++c) sum += q.row[q.active[a]][c] * q.row[q.active[b]][c];
-      for (int e = 0; e < b; ++e) sum -= l[a][e] * l[b][e];
-      if (a == b && !(sum > 0.0f)) return false;
-      l[a][b] = a == b ? square_root(sum) : sum / l[b][b];
-    }
-  }
-  for (int a = 0; a < q.size; ++a) {  // L y = C_A v, then L^T r = y
-    float sum = 0.0f;
-    for (int c = 0; c < q.k; ++c) sum += q.row[q.active[a]][c] * v[c];
-    for (int e = 0; e < a; ++e) sum -= l[a][e] * r[e];
-    r[a] = sum / l[a][a];
-  }
-  for (int a = q.size - 1; a >= 0; --a) {
-    float sum = r[a];
-    for (int e = a + 1; e < q.size; ++e) sum -= l[e][a] * r[e];
-    r[a] = sum / l[a][a];
-  }
-  return true;
-}
 
 // The most violated inactive row, or -1 when w meets every row. Rows i and N + i are Z_i
 // and -Z_i (least_distance_tiebreak): one product per motor serves both. zero: w = 0 (the
@@ -74,14 +37,15 @@ int most_violated(const DualActiveSet<N>& q, const float (&w)[N], bool zero = fa
   int worst = -1;
   float most = -kViolationTolerance;
   for (int i = 0; i < N; ++i) {
-    if (!(q.norm[i] > 0.0f)) continue;
+    const float norm = q.space->row_norm[i];
+    if (!(norm > 0.0f)) continue;
     float zw = 0.0f;
-    for (int c = 0; c < q.k && !zero; ++c) zw += q.row[i][c] * w[c];
+    for (int c = 0; c < q.k && !zero; ++c) zw += q.space->z[c][i] * w[c];
     for (int side = 0; side < 2; ++side) {
       const int r = side == 0 ? i : N + i;
-      const float value = (side == 0 ? zw : -zw) - q.bound[r];
-      if (!q.is_active[r] && value < most * q.norm[r]) {  // value / norm < most, norm > 0
-        most = value / q.norm[r];
+      const float value = (side == 0 ? zw : -zw) - row_bound(q, r);
+      if (!row_active(q, r) && value < most * norm) {  // value / norm < most, norm > 0
+        most = value / norm;
         worst = r;
       }
     }
@@ -93,23 +57,29 @@ int most_violated(const DualActiveSet<N>& q, const float (&w)[N], bool zero = fa
 // the budget ran out, or no step is possible (no feasible point: rounding).
 template <int N>
 bool add_row(DualActiveSet<N>& q, int add, float (&w)[N], int& left) {
-  const float(&n)[N] = q.row[add];
+  const float(&zs)[N][N] = q.space->z;
+  const int motor = row_motor<N>(add);
+  const float sign = row_sign<N>(add);
+  const float norm = q.space->row_norm[motor];
   float multiplier = 0.0f;
   for (;;) {
     if (left <= 0) return false;
     --left;
     float r[N] = {};
-    if (!active_solve(q, n, r)) return false;
+    if (!active_solve(q, add, r)) return false;
     float z[N];
-    float z_norm = 0.0f, z_n = 0.0f, slack = -q.bound[add];
+    float z_norm = 0.0f, z_n = 0.0f, slack = -row_bound(q, add);
     for (int c = 0; c < q.k; ++c) {
-      z[c] = n[c];
-      for (int a = 0; a < q.size; ++a) z[c] -= q.row[q.active[a]][c] * r[a];
+      const float n = sign * zs[c][motor];  // row `add`
+      z[c] = n;
+      for (int a = 0; a < q.size; ++a) {
+        z[c] -= (row_sign<N>(q.active[a]) * zs[c][row_motor<N>(q.active[a])]) * r[a];
+      }
       z_norm += z[c] * z[c];
-      z_n += z[c] * n[c];
-      slack += n[c] * w[c];
+      z_n += z[c] * n;
+      slack += n * w[c];
     }
-    const bool moves = square_root(z_norm) > kDependenceTolerance * q.norm[add] && z_n > 0.0f;
+    const bool moves = square_root(z_norm) > kDependenceTolerance * norm && z_n > 0.0f;
     const float full = moves ? -slack / z_n : kNoStep;
     float partial = kNoStep;
     int drop = -1;
@@ -123,19 +93,21 @@ bool add_row(DualActiveSet<N>& q, int add, float (&w)[N], int& left) {
     if (!(step < kNoStep)) {  // no step: the row depends on the active ones
       // violated by rounding only (w a vertex of the active rows): met; it stays out. The
       // rounding of w grows with the active rows it solves (float32, up to k = 12 here)
-      q.is_active[add] = slack >= -kRoundingViolation * static_cast<float>(q.size) * q.norm[add];
-      return q.is_active[add];
+      const bool met = slack >= -kRoundingViolation * static_cast<float>(q.size) * norm;
+      set_active(q, add, met);
+      return met;
     }
     for (int a = 0; a < q.size; ++a) q.mult[a] -= step * r[a];
     multiplier += step;
     for (int c = 0; c < q.k && moves; ++c) w[c] += step * z[c];
     if (full <= partial) {
-      q.is_active[add] = true;
-      q.active[q.size] = add;
+      set_active(q, add, true);
+      q.active[q.size] = static_cast<std::int8_t>(add);
       q.mult[q.size++] = multiplier;
       return true;
     }
-    q.is_active[q.active[drop]] = false;
+    set_active(q, q.active[drop], false);
+    q.factored = q.factored < drop ? q.factored : drop;  // rows from drop on: new rows
     for (int a = drop; a + 1 < q.size; ++a) {
       q.active[a] = q.active[a + 1];
       q.mult[a] = q.mult[a + 1];
@@ -153,9 +125,9 @@ int least_distance_tiebreak(const NullSpace<N>& space, const float (&target)[N],
                             const float (&lo)[N], const float (&hi)[N], float (&u)[N],
                             int left) {
   if (space.k == 0) return left;
-  DualActiveSet<N> q;  // rows, bounds and norms set below; no row is active yet
+  DualActiveSet<N> q;  // no row is active yet
+  q.space = &space;
   q.k = space.k;
-  for (bool& active : q.is_active) active = false;
   float p[N];
   for (int i = 0; i < N; ++i) p[i] = u[i];
   bool same = true;  // u = P a* already (the closed form's start): p = u
@@ -165,15 +137,9 @@ int least_distance_tiebreak(const NullSpace<N>& space, const float (&target)[N],
     for (int i = 0; i < N; ++i) dot += space.z[c][i] * (target[i] - u[i]);
     for (int i = 0; i < N; ++i) p[i] += dot * space.z[c][i];
   }
-  for (int i = 0; i < N; ++i) {
-    for (int c = 0; c < q.k; ++c) {
-      q.row[i][c] = space.z[c][i];
-      q.row[N + i][c] = -space.z[c][i];
-    }
-    q.norm[i] = q.norm[N + i] = space.row_norm[i];
-    q.bound[i] = lo[i] - p[i];
-    q.bound[N + i] = p[i] - hi[i];
-  }
+  q.lo = lo;
+  q.hi = hi;
+  q.p = p;
   float w[N] = {};
   for (int add = detail::most_violated(q, w, true); add >= 0; add = detail::most_violated(q, w)) {
     if (!detail::add_row(q, add, w, left)) return 0;

@@ -102,18 +102,24 @@ class Mixer {
     if constexpr (L::has(Algorithm::Clip)) {
       // No SIMD (a Cortex-M): the common clip cycle, stopped motors included, in one pass
       // kept in registers (clip_cycle_scalar.hpp); any other goes to mix_rare, given the
-      // command sanitized here (one copy of sanitize_command in flash).
-      alignas(16) float sanitized[M];
-      alignas(16) float demand[M];
+      // command sanitized here (one copy of sanitize_command in flash), kept in the result
+      // until section 5 (CycleArray, result.hpp): neither frame holds it.
+      CycleArray<M, true> sanitized(result.achieved), demand(result.unallocated);
       const std::uint32_t flags = prepared_.config_flags |
-          sanitize_command(command, prepared_.index.lower, sanitized, demand);
+          sanitize_command(command, prepared_.index.lower, sanitized.values, demand.values);
       if (prepared_.plain_clip && is_finite(dt) && dt >= 0.0f) {
         clip_cycle_scalar(prepared_.mix_columns, prepared_.effectiveness_columns,
-                          prepared_.clip_bounds, sanitized, demand, state, result);
+                          prepared_.clip_bounds, sanitized.values, demand.values, state, result);
         result.flags = flags;
         return;
       }
-      mix_rare(state, sanitized, demand, flags, dt, result);
+      mix_rare(state, flags, dt, result);
+      return;
+    } else {
+      // No fast path (the Mixer links no clip): the cycle itself, here. (A call to
+      // mix_general would add a frame and three instructions: GCC for Arm EABI makes no
+      // tail call to a template instance, a weak symbol.)
+      mix_cycle<L>(prepared_, state, command, dt, result);
       return;
     }
 #endif
@@ -129,11 +135,11 @@ class Mixer {
     mix_cycle<L>(prepared_, state, command, dt, result);
   }
 
-  // mix_general from the sanitized command (the Cortex-M clip cycle's rare ones), out of line.
-  MIXER_NOINLINE void mix_rare(MixerState<N>& state, const float (&sanitized)[M],
-                               const float (&demand)[M], std::uint32_t flags, float dt,
+  // mix_general from the command sanitized into result's achieved and unallocated (the
+  // Cortex-M clip cycle's rare ones), out of line.
+  MIXER_NOINLINE void mix_rare(MixerState<N>& state, std::uint32_t flags, float dt,
                                MixResult<N, M>& result) const {
-    mix_sanitized<L>(prepared_, state, sanitized, demand, flags, dt, result);
+    mix_sanitized<L>(prepared_, state, result.achieved, result.unallocated, flags, dt, result);
   }
 
   PreparedTables<N, M, L::kPrioritized> prepared_;  // everything derived from (tables, config)

@@ -106,10 +106,10 @@ MIXER_INLINE void stopped_to_zero(float (&y)[N], const bool (&stopped)[N]) {
 // (> 0, command units) from state.previous; stopped (some motor is): those stay exactly 0.
 // True if that changed some command. Forced inline: the caller's y must not reach a call, or
 // the compiler no longer knows that nothing aliases it (and stops vectorizing its loops).
+// target: scratch, dim N (the commands before the limit).
 template <int N>
 MIXER_INLINE bool slew_commands(float step, const MixerState<N>& state, bool stopped,
-                                float (&y)[N]) {
-  alignas(16) float target[N];
+                                float (&y)[N], float (&target)[N]) {
   for (int i = 0; i < N; ++i) {
     target[i] = y[i];
   }

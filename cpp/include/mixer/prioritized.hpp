@@ -14,9 +14,9 @@
 
 #include "mixer/bounded_simplex.hpp"
 #include "mixer/config.hpp"
+#include "mixer/facet_mix.hpp"
 #include "mixer/fp_strict.hpp"
 #include "mixer/least_distance.hpp"
-#include "mixer/prioritized_facets.hpp"
 #include "mixer/prioritized_levels.hpp"
 #include "mixer/prioritized_square.hpp"
 #include "mixer/prioritized_start.hpp"
@@ -53,13 +53,18 @@ void load_lp(const float (&effectiveness_columns)[N][M], const PrioritizedTables
     if (p.offset[j] != kThrustOffset && d > size[p.offset[j]]) size[p.offset[j]] = d;
   }
   float t_max = 1.0f;
+  s.e = effectiveness_columns;  // what A is rebuilt from (Simplex::e)
+  s.motors = N;
   for (int r = 0; r < s.rows; ++r) {
     const int j = p.lp_column[r];
     for (int c = 0; c < N + 4; ++c) s.t[r][c] = 0.0f;
     for (int i = 0; i < N; ++i) s.t[r][i] = effectiveness_columns[i][j];
     const bool thrust = p.offset[j] == kThrustOffset;
     const float g = thrust ? 1.0f : size[p.offset[j]];
-    s.t[r][N + p.offset[j]] = thrust ? -1.0f : (g > 0.0f ? -demand[j] / g : 0.0f);
+    s.e_column[r] = static_cast<std::int8_t>(j);
+    s.at[r] = static_cast<std::int8_t>(N + p.offset[j]);
+    s.value[r] = thrust ? -1.0f : (g > 0.0f ? -demand[j] / g : 0.0f);
+    s.t[r][N + p.offset[j]] = s.value[r];
     for (int i = 0; i < N && thrust; ++i) {
       const float e = effectiveness_columns[i][j];
       t_max += e * lo[i] > e * hi[i] ? e * lo[i] : e * hi[i];
@@ -88,14 +93,23 @@ void mix_of_achieved(const float (&mix_columns)[M][N], const float (&effectivene
 
 namespace detail {
 
-// The LP (steps 2-5 of docs/prioritized.md section 3) into out (holding the clip output).
-// Out of line, as facet_mix is: the stack holds one of their frames at a time.
+// What the LP's phase 1 and levels leave for the tie-break.
+struct LpLevels {
+  int left;       // iterations left in the cycle's budget
+  bool ok;        // no level ran out of the budget
+  bool finished;  // out is the answer: no tie-break (phase 1 failed, or rest at best)
+};
+
+// Phase 1 and the levels (steps 2-4 of docs/prioritized.md section 3): u, the last basis'
+// motors inside [lo, hi]. Out of line, as facet_mix is: the tableau is gone from the stack
+// before the tie-break's work area is on it.
 template <int N, int M>
-MIXER_NOINLINE void lp_prioritized(const float (&mix_columns)[M][N],
-                                   const float (&effectiveness_columns)[N][M],
-                                   const PrioritizedTables<N, M>& p, const MixerConfig& config,
-                                   const float (&demand)[M], const float (&lo)[N],
-                                   const float (&hi)[N], PrioritizedOutput<N>& out) {
+MIXER_NOINLINE LpLevels lp_levels(const float (&mix_columns)[M][N],
+                                  const float (&effectiveness_columns)[N][M],
+                                  const PrioritizedTables<N, M>& p, const MixerConfig& config,
+                                  const float (&demand)[M], const float (&lo)[N],
+                                  const float (&hi)[N], PrioritizedOutput<N>& out,
+                                  float (&u)[N]) {
   LpSimplex<N, M> s;
   s.rows = p.rows;
   s.left = kPrioritizedIterationCap;
@@ -105,28 +119,52 @@ MIXER_NOINLINE void lp_prioritized(const float (&mix_columns)[M][N],
   const SimplexStart start = crashed ? SimplexStart::Feasible : simplex_start(s, N + 4);
   if (start != SimplexStart::Feasible) {
     out.flags = start == SimplexStart::Infeasible ? kFlagAllocationInfeasible : kFlagIterationCap;
-    return;  // the clip output
+    return {0, false, true};  // the clip output
   }
-  float u[N];
   bool done = false;
   const RestAtBest<N, M> rest{mix_columns, p, demand, size, lo, hi, u};
   const bool ok = optimize_levels(config, rest, s, done);
   if (done) {
     for (int i = 0; i < N; ++i) out.x[i] = u[i];
-    return;  // P a* inside the limits: the tie-break's answer
+    return {0, ok, true};  // P a* inside the limits: the tie-break's answer
   }
   simplex_refine(s);  // the last basis' values from A itself (simplex_refactor.hpp)
   for (int i = 0; i < N; ++i) u[i] = s.x[i] > lo[i] ? (s.x[i] < hi[i] ? s.x[i] : hi[i]) : lo[i];
+  return {s.left, ok, false};
+}
+
+// The LP's tie-break (step 5) from the levels' u into out. Out of line: its frame and
+// lp_levels' are on the stack one at a time.
+template <int N, int M>
+MIXER_NOINLINE void lp_tiebreak(const float (&mix_columns)[M][N],
+                                const float (&effectiveness_columns)[N][M],
+                                const PrioritizedTables<N, M>& p, const float (&lo)[N],
+                                const float (&hi)[N], const LpLevels& levels, float (&u)[N],
+                                PrioritizedOutput<N>& out) {
   float target[N];
   mix_of_achieved(mix_columns, effectiveness_columns, u, target);
   float u0[N];
   for (int i = 0; i < N; ++i) u0[i] = u[i];
-  const int left = least_distance_tiebreak(p.null_space, target, lo, hi, u, s.left);
+  const int left = least_distance_tiebreak(p.null_space, target, lo, hi, u, levels.left);
   if (left > 0 && p.null_space.k > 0) {
     polish_tiebreak(effectiveness_columns, p, u0, target, lo, hi, u);
   }
   for (int i = 0; i < N; ++i) out.x[i] = u[i];
-  out.flags = ok && left > 0 ? 0u : kFlagIterationCap;
+  out.flags = levels.ok && left > 0 ? 0u : kFlagIterationCap;
+}
+
+// The LP (steps 2-5 of docs/prioritized.md section 3) into out (holding the clip output).
+// Out of line, as facet_mix is: the stack holds one of their frames at a time.
+template <int N, int M>
+MIXER_NOINLINE void lp_prioritized(const float (&mix_columns)[M][N],
+                                   const float (&effectiveness_columns)[N][M],
+                                   const PrioritizedTables<N, M>& p, const MixerConfig& config,
+                                   const float (&demand)[M], const float (&lo)[N],
+                                   const float (&hi)[N], PrioritizedOutput<N>& out) {
+  float u[N];
+  const LpLevels levels =
+      lp_levels(mix_columns, effectiveness_columns, p, config, demand, lo, hi, out, u);
+  if (!levels.finished) lp_tiebreak(mix_columns, effectiveness_columns, p, lo, hi, levels, u, out);
 }
 
 }  // namespace detail

@@ -13,6 +13,7 @@
 #include "mixer/prioritized_tables.hpp"
 #include "mixer/simplex_refactor.hpp"
 #include "mixer/types.hpp"
+#include "mixer/vectors.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -53,6 +54,16 @@ bool rest_at_best(const RestAtBest<N, M>& r, const Simplex<M, C>& s) {
   for (int i = 0; i < N; ++i) inside &= u[i] >= r.lo[i] && u[i] <= r.hi[i];
   for (int i = 0; i < N && inside; ++i) r.u[i] = u[i];
   return inside;
+}
+
+// Minimizes (sense = 1) or maximizes (sense = -1) the one variable x[column]. Out of
+// line: its cost vector is on the stack only while it runs, not under a level's
+// refactorization (simplex_refactor.hpp).
+template <int R, int C>
+MIXER_NOINLINE bool simplex_optimize(Simplex<R, C>& s, int column, float sense) {
+  float cost[C] = {};
+  cost[column] = sense;
+  return simplex_minimize(s, cost);
 }
 
 // Level 3: t as close to d_t as the earlier levels allow, then fixed there.

@@ -77,7 +77,7 @@ constexpr CrashBasis<R, C> make_crash_basis(const float (&a)[R][C], int rows, in
 }
 
 // s holds A in s.t (structural columns, rows s.rows), bounds and x on bounds, as for
-// simplex_start(). On success s is a feasible basis with no artificial (s.a = A, s.cols =
+// simplex_start(). On success s is a feasible basis with no artificial (A its rows as loaded, s.cols =
 // n); false leaves s as it was. Motors: columns [0, first); scales: [first, first + count).
 template <int R, int C, int CS>
 bool crash_start(const CrashBasis<R, C>& c, Simplex<R, CS>& s, int first, int count) {
@@ -112,7 +112,8 @@ bool crash_start(const CrashBasis<R, C>& c, Simplex<R, CS>& s, int first, int co
     return false;
   }
   for (int i = 0; i < s.rows; ++i) {
-    for (int j = 0; j < C; ++j) s.a[i][j] = s.t[i][j], s.t[i][j] = t[i][j];
+    for (int j = 0; j < C; ++j) s.t[i][j] = t[i][j];
+    s.sign[i] = 1.0f;  // A: the rows as loaded (simplex_a)
     s.basis[i] = c.basis[i];
     s.x[c.basis[i]] = x[i];
   }

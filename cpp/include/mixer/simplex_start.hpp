@@ -35,9 +35,7 @@ SimplexStart simplex_start(Simplex<R, C>& s, int n) {
     for (int k = 0; k < s.rows; ++k) {
       s.t[i][n + k] = k == i ? 1.0f : 0.0f;
     }
-    for (int j = 0; j < s.cols; ++j) {
-      s.a[i][j] = s.t[i][j];
-    }
+    s.sign[i] = sign;  // A's row (simplex_a)
     s.basis[i] = static_cast<std::int8_t>(n + i);
     s.x[n + i] = r * sign;
     s.lb[n + i] = 0.0f;

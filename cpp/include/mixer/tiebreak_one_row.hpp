@@ -22,27 +22,94 @@ inline constexpr int kGuessRounds = 3;  // guesses: the violated rows, then thos
 
 namespace detail {
 
+// The limits widened by the QP's own tolerance: low = lo - kViolationTolerance |Z_i|, high
+// = hi + it. With SSE2 two arrays, 4 at a time; portable, each made where it is read (no
+// 2 N floats on a Cortex-M's stack; the same values).
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+template <int N>
+struct WidenedLimits {
+  alignas(16) float low[N], high[N];
+  WidenedLimits(const NullSpace<N>& space, const float (&lo)[N], const float (&hi)[N]) {
+    constexpr int N4 = N / 4 * 4;  // a multiple of 4, then the rest: 4-wide at -O2
+    for (int i = 0; i < N4; ++i) {
+      const float slack = kViolationTolerance * space.row_norm[i];
+      low[i] = lo[i] - slack, high[i] = hi[i] + slack;
+    }
+    for (int i = N4; i < N; ++i) {
+      const float slack = kViolationTolerance * space.row_norm[i];
+      low[i] = lo[i] - slack, high[i] = hi[i] + slack;
+    }
+  }
+  MIXER_INLINE float low_of(int i) const { return low[i]; }
+  MIXER_INLINE float high_of(int i) const { return high[i]; }
+};
+#else
+template <int N>
+struct WidenedLimits {
+  const NullSpace<N>& space;
+  const float (&lo)[N];
+  const float (&hi)[N];
+  MIXER_INLINE float low_of(int i) const { return lo[i] - kViolationTolerance * space.row_norm[i]; }
+  MIXER_INLINE float high_of(int i) const {
+    return hi[i] + kViolationTolerance * space.row_norm[i];
+  }
+};
+#endif
+
 // Bits i of the motors with x_i < low_i (below) or x_i > high_i (either), dim N <= 16: the
 // limits a guess adds, in motor order; 4 at a time where SSE2 is (the same comparisons).
 template <int N>
-MIXER_INLINE unsigned violated_motors(const float (&x)[N], const float (&low)[N],
-                                      const float (&high)[N], unsigned& below) {
+MIXER_INLINE unsigned violated_motors(const float (&x)[N], const WidenedLimits<N>& limits,
+                                      unsigned& below) {
   unsigned under = 0u, over = 0u;
   int i = 0;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
   for (; i + 4 <= N; i += 4) {
     const __m128 v = _mm_loadu_ps(x + i);
-    under |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(v, _mm_loadu_ps(low + i)))) << i;
-    over |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(v, _mm_loadu_ps(high + i)))) << i;
+    under |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmplt_ps(v, _mm_loadu_ps(limits.low + i))))
+             << i;
+    over |= static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(v, _mm_loadu_ps(limits.high + i))))
+            << i;
   }
 #endif
   for (; i < N; ++i) {  // a motor past its limit is rare: one branch per limit for the rest
-    if (!(x[i] < low[i]) && !(x[i] > high[i])) continue;
-    under |= static_cast<unsigned>(x[i] < low[i]) << i;
-    over |= static_cast<unsigned>(x[i] > high[i]) << i;
+    const float low = limits.low_of(i), high = limits.high_of(i);
+    if (!(x[i] < low) && !(x[i] > high)) continue;
+    under |= static_cast<unsigned>(x[i] < low) << i;
+    over |= static_cast<unsigned>(x[i] > high) << i;
   }
   below = under;
   return under | over;
+}
+
+// u = P a (mix: P by the axes roll, pitch, yaw, thrust, as a); true when inside lo, hi. kWhole:
+// u is read when false too (else, where no SIMD runs, the first motor outside ends it).
+template <bool kWhole, int N>
+bool mix_inside(const float (&mix)[4][N], const float (&lo)[N], const float (&hi)[N],
+                const float (&a)[4], float (&u)[N]) {
+  const float a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  constexpr int N4 = N / 4 * 4;  // a local v (no alias with the tables) and loops over a
+  alignas(16) float v[N];        // multiple of 4, then the rest: the first are 4-wide
+  for (int i = 0; i < N4; ++i)
+    v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
+  for (int i = N4; i < N; ++i)
+    v[i] = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
+  for (int i = 0; i < N; ++i) u[i] = v[i];
+  return detail::outside_motors<N>(v, lo, hi) == 0u;
+#else
+  // one motor at a time, into u itself (no copy): outside_motors' test, stopped at the first
+  bool inside = true;
+  for (int i = 0; i < N; ++i) {
+    const float v = mix[0][i] * a0 + mix[1][i] * a1 + mix[2][i] * a2 + mix[3][i] * a3;
+    u[i] = v;
+    if (!(v >= lo[i]) || !(v <= hi[i])) {
+      if constexpr (!kWhole) return false;
+      inside = false;
+    }
+  }
+  return inside;
+#endif
 }
 
 }  // namespace detail
@@ -54,22 +121,14 @@ bool tiebreak_one_row(const NullSpace<N>& space, const float (&p)[N], const floa
                       const float (&hi)[N], float (&u)[N]) {
   static_assert(N <= 16, "motor bits in one unsigned");
   constexpr int N4 = N / 4 * 4;  // loops over a multiple of 4, then the rest: 4-wide at -O2
-  alignas(16) float low[N], high[N];  // the limits widened by the QP's own tolerance
-  for (int i = 0; i < N4; ++i) {
-    const float slack = kViolationTolerance * space.row_norm[i];
-    low[i] = lo[i] - slack, high[i] = hi[i] + slack;
-  }
-  for (int i = N4; i < N; ++i) {
-    const float slack = kViolationTolerance * space.row_norm[i];
-    low[i] = lo[i] - slack, high[i] = hi[i] + slack;
-  }
+  const detail::WidenedLimits<N> limits{space, lo, hi};
   int rows[kGuessRows], r = 0;
   float bound[kGuessRows];
   alignas(16) float x[N];
   for (int i = 0; i < N; ++i) x[i] = p[i];
   for (int round = 0; round < kGuessRounds; ++round) {
     unsigned below = 0u;
-    unsigned violated = detail::violated_motors(x, low, high, below);
+    unsigned violated = detail::violated_motors(x, limits, below);
     if (violated == 0u) break;  // x meets every limit
     for (; violated != 0u; violated &= violated - 1u) {  // in motor order, as a scan would
       const int i = __builtin_ctz(violated);
@@ -100,7 +159,7 @@ bool tiebreak_one_row(const NullSpace<N>& space, const float (&p)[N], const floa
       for (int i = N4; i < N; ++i) x[i] += b * row[i];
     }
     for (int i = 0; i < N && round + 1 == kGuessRounds; ++i) {
-      if (!(x[i] >= low[i] && x[i] <= high[i])) return false;  // (a NaN too)
+      if (!(x[i] >= limits.low_of(i) && x[i] <= limits.high_of(i))) return false;  // (NaN too)
     }
   }
   if (r == 0) return false;

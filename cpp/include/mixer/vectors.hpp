@@ -64,6 +64,14 @@
 #define MIXER_INLINE_SIMD MIXER_NOINLINE
 #endif
 
+// A step GCC inlines on a Cortex-M by itself but, called from two inlined copies of its
+// caller, not on x86 (the closed form's point test: 40 instructions per mix): inlined there.
+#if defined(__SSE2__)
+#define MIXER_INLINE_ON_SIMD MIXER_INLINE
+#else
+#define MIXER_INLINE_ON_SIMD inline
+#endif
+
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
 

@@ -5,7 +5,13 @@
 // the cached bounds are part of a Mixer built at compile time.
 #pragma once
 
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+#include <emmintrin.h>
+#endif
+
+#include "mixer/config.hpp"
 #include "mixer/fp_strict.hpp"
+#include "mixer/vectors.hpp"
 #include "mixer/zonotope.hpp"
 
 MIXER_FP_STRICT_BEGIN
@@ -60,20 +66,68 @@ MIXER_NOINLINE constexpr int zonotope_bounds_changed(const ZonotopeFacets<N>& z,
   return changed;
 }
 
-// T_0's interval for the bounds lower, upper: the t with (0, 0, 0, t) in Z, by the slabs
-// of E alone; t_lo > t_hi when no output zeroes roll, pitch and yaw.
+// The slab bounds a cycle reads where they are cached (for z's limits, or with one motor
+// stopped): read in place.
+struct SlabBounds {
+  const float* lower;
+  const float* upper;
+  constexpr float low(int k) const { return lower[k]; }
+  constexpr float high(int k) const { return upper[k]; }
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  MIXER_INLINE __m128 low4(int k) const { return _mm_loadu_ps(lower + k); }
+  MIXER_INLINE __m128 high4(int k) const { return _mm_loadu_ps(upper + k); }
+#endif
+};
+
+// True for the bounds of z's own limits (z's cached motor bits hold for them).
 template <int N>
-MIXER_NOINLINE constexpr void zonotope_t0(const ZonotopeFacets<N>& z, const float* lower,
-                                          const float* upper, float& t_lo, float& t_hi) {
+constexpr bool own_bounds(const ZonotopeFacets<N>& z, const SlabBounds& bounds) {
+  return bounds.lower == z.lower;
+}
+
+// T_0's interval for the bounds: the t with (0, 0, 0, t) in Z, by the slabs
+// of E alone; t_lo > t_hi when no output zeroes roll, pitch and yaw.
+template <int N, class Bounds>
+MIXER_NOINLINE constexpr void zonotope_t0(const ZonotopeFacets<N>& z, const Bounds& bounds,
+                                          float& t_lo, float& t_hi) {
   t_lo = -3.0e38f, t_hi = 3.0e38f;
   for (int k = z.begin[1]; k < z.begin[2]; ++k) {
     const float nt = z.n[3][k];
     const bool crosses = nt > kSameNormal || nt < -kSameNormal;
-    const float a = crosses ? lower[k] / nt : -3.0e38f, b = crosses ? upper[k] / nt : 3.0e38f;
-    const bool out = !crosses && (lower[k] > kSameNormal || upper[k] < -kSameNormal);
+    const float lower = bounds.low(k), upper = bounds.high(k);
+    const float a = crosses ? lower / nt : -3.0e38f, b = crosses ? upper / nt : 3.0e38f;
+    const bool out = !crosses && (lower > kSameNormal || upper < -kSameNormal);
     t_lo = out ? 3.0e38f : (a < b ? (a > t_lo ? a : t_lo) : (b > t_lo ? b : t_lo));
     t_hi = a < b ? (b < t_hi ? b : t_hi) : (a < t_hi ? a : t_hi);
   }
+}
+
+// True when the default level order holds for `config` (attitude before thrust before yaw;
+// force has no demand in a flat table).
+inline bool facet_order(const MixerConfig& config) {
+  int at[4] = {};
+  for (int k = 0; k < 4; ++k) at[static_cast<int>(config.order[k])] = k;
+  return at[static_cast<int>(Group::Attitude)] < at[static_cast<int>(Group::Thrust)] &&
+         at[static_cast<int>(Group::Thrust)] < at[static_cast<int>(Group::Yaw)];
+}
+
+// Which cached bounds the limits lo, hi have: -1 z's own, i those with motor i stopped (the
+// one motor that differs, at 0, 0), -2 none.
+template <int N>
+MIXER_INLINE int cached_bounds(const ZonotopeFacets<N>& z, const float (&lo)[N],
+                               const float (&hi)[N]) {
+  int differ = 0;  // limits other than the cached ones (a failed rotor)
+#if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
+  for (int i = 0; i < N; ++i) differ += (lo[i] != z.lo[i]) | (hi[i] != z.hi[i]);  // 4-wide
+#else
+  for (int i = 0; i < N && differ == 0; ++i) differ = (lo[i] != z.lo[i]) | (hi[i] != z.hi[i]);
+#endif
+  int count = 0, motor = -1;
+  for (int i = 0; i < N && differ != 0; ++i) {
+    const bool differs = lo[i] != z.lo[i] || hi[i] != z.hi[i];
+    count += differs, motor = differs ? i : motor;
+  }
+  return count == 0 || (count == 1 && lo[motor] == 0.0f && hi[motor] == 0.0f) ? motor : -2;
 }
 
 // Caches the bounds and T_0's interval for the limits lo, hi (dim N), and the same with
@@ -84,7 +138,7 @@ constexpr void set_zonotope_limits(ZonotopeFacets<N>& z, const float (&lo)[N],
   z.stopped = 0u;
   for (int i = 0; i < N; ++i) z.lo[i] = lo[i], z.hi[i] = hi[i], z.stopped |= (lo[i] == hi[i]) << i;
   zonotope_bounds(z, lo, hi, z.lower, z.upper);
-  zonotope_t0(z, z.lower, z.upper, z.t0_lo, z.t0_hi);
+  zonotope_t0(z, SlabBounds{z.lower, z.upper}, z.t0_lo, z.t0_hi);
   float stop_lo[N] = {}, stop_hi[N] = {};
   for (int i = 0; i < N; ++i) {
     for (int j = 0; j < N; ++j) {
@@ -93,31 +147,9 @@ constexpr void set_zonotope_limits(ZonotopeFacets<N>& z, const float (&lo)[N],
     }
     int motor = -1;
     zonotope_bounds_changed(z, stop_lo, stop_hi, z.stopped_lower[i], z.stopped_upper[i], motor);
-    zonotope_t0(z, z.stopped_lower[i], z.stopped_upper[i], z.t0_stopped[i][0],
+    zonotope_t0(z, SlabBounds{z.stopped_lower[i], z.stopped_upper[i]}, z.t0_stopped[i][0],
                 z.t0_stopped[i][1]);
   }
-}
-
-// A cycle whose limits lo, hi differ from the cached ones: its bounds (the cached ones of a
-// stopped motor, else own_lower, own_upper filled) and T_0's interval.
-template <int N>
-void zonotope_cycle_bounds(const ZonotopeFacets<N>& z, const float (&lo)[N],
-                           const float (&hi)[N], float (&own_lower)[ZonotopeFacets<N>::K],
-                           float (&own_upper)[ZonotopeFacets<N>::K], const float*& lower,
-                           const float*& upper, float& t_lo, float& t_hi) {
-  int changed = 0, motor = -1;
-  for (int i = 0; i < N; ++i) {
-    const bool differs = lo[i] != z.lo[i] || hi[i] != z.hi[i];
-    changed += differs, motor = differs ? i : motor;
-  }
-  if (changed == 1 && lo[motor] == 0.0f && hi[motor] == 0.0f) {
-    lower = z.stopped_lower[motor], upper = z.stopped_upper[motor];
-    t_lo = z.t0_stopped[motor][0], t_hi = z.t0_stopped[motor][1];
-    return;
-  }
-  zonotope_bounds_changed(z, lo, hi, own_lower, own_upper, motor);
-  lower = own_lower, upper = own_upper;
-  zonotope_t0(z, own_lower, own_upper, t_lo, t_hi);
 }
 
 MIXER_FP_STRICT_END
