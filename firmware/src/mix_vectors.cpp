@@ -1,7 +1,7 @@
 // The test vectors of the firmware check (tests/test_firmware.py), built twice from this one
 // file: for the Cortex-M4F (run under QEMU, semihosting output) and for the host. For every
 // algorithm it mixes a fixed sequence of commands (in range, saturating, NaN, inf, 1e30, a
-// stopped rotor) through a generated table (MIXER_TABLES, from the header given with
+// stopped rotor, a NaN or negative dt) through a generated table (MIXER_TABLES, from the header given with
 // -include) and prints one line "<algorithm> <hash>" with an FNV-1a hash of every result
 // field; host and target lines must be equal. On the target it also prints, per algorithm,
 // "<algorithm> instructions <mean> <worst>": instructions per mix under `qemu -icount
@@ -142,13 +142,20 @@ std::uint32_t ticks_of(const FirmwareMixer& mix, mixer::MixerState<kRotors>& sta
 }
 #endif
 
+// The dt of vector k: the control period, except a few that are invalid (NaN, negative), so
+// that the cycles which reject dt (the clip cycle's rare path) run too.
+float dt_of(int k) {
+  if (k % 47 == 5) return std::numeric_limits<float>::quiet_NaN();
+  return k % 53 == 7 ? -1.0f : 0.0025f;
+}
+
 // One mix call, out of line: its frame (Mixer::mix and what the compiler inlined into it) and
 // those of its callees are the stack of a mix call, measured below and bounded statically by
-// tools/firmware_report.py from this function's node of the call graph.
+// tools/stack_usage.py from the linked image (tools/firmware_report.py, tests/test_firmware.py).
 __attribute__((noinline)) void mix_call(const FirmwareMixer& mix, mixer::MixerState<kRotors>& state,
-                                        const float (&command)[kAxes],
+                                        const float (&command)[kAxes], float dt,
                                         mixer::MixResult<kRotors, kAxes>& out) {
-  mix.mix(state, command, 0.0025f, out);
+  mix.mix(state, command, dt, out);
 }
 
 #if defined(MIXER_TARGET)
@@ -160,13 +167,13 @@ constexpr int kPaintWords = 4096;  // 16 KB below the caller: far more than any 
 
 __attribute__((noinline)) std::uint32_t stack_of_mix(const FirmwareMixer& mix,
                                                      mixer::MixerState<kRotors>& state,
-                                                     const float (&command)[kAxes],
+                                                     const float (&command)[kAxes], float dt,
                                                      mixer::MixResult<kRotors, kAxes>& out) {
   std::uint32_t* sp;
   __asm volatile("mov %0, sp" : "=r"(sp));
   volatile std::uint32_t* const bottom = sp - kPaintWords;  // volatile: no memset call here
   for (int i = 0; i < kPaintWords; ++i) bottom[i] = kPaint;
-  mix_call(mix, state, command, out);
+  mix_call(mix, state, command, dt, out);
   int untouched = 0;
   while (untouched < kPaintWords && bottom[untouched] == kPaint) ++untouched;
   return 4u * static_cast<std::uint32_t>(kPaintWords - untouched);
@@ -187,10 +194,10 @@ void run_case(const Case& c, const FirmwareMixer& mix) {
     float command[kAxes];
     command_of(k, command);
 #if defined(MIXER_TARGET)
-    const std::uint64_t used = stack_of_mix(mix, state, command, out);
+    const std::uint64_t used = stack_of_mix(mix, state, command, dt_of(k), out);
     if (used > stack) stack = used, deepest = static_cast<std::uint64_t>(k);
 #else
-    mix_call(mix, state, command, out);
+    mix_call(mix, state, command, dt_of(k), out);
 #endif
     hash = result_hash::add(hash, out);
 #if defined(MIXER_TARGET)
