@@ -25,8 +25,8 @@ namespace detail {
 // The slabs of E alone that a touches (at most kMaxTouched, else -1): slab[t], and top[t]
 // when at the upper bound. A flat slab (lower = upper: the padding, or a failed face)
 // holds nothing and is skipped.
-template <int N, class Bounds>
-int touched_slabs(const ZonotopeFacets<N>& z, const Bounds bounds, const float (&a)[4],
+template <int N>
+int touched_slabs(const ZonotopeFacets<N>& z, const SlabBounds bounds, const float (&a)[4],
                   int (&slab)[kMaxTouched], bool (&top)[kMaxTouched]) {
   int count = 0;
   for (int k = z.begin[1]; k < z.begin[2]; k += 4) {
@@ -123,8 +123,8 @@ bool nearest_on_line(const float* const (&g)[4], const int (&free)[4], const flo
 // motors in one 3-space: symmetric frames) span a line, on which the nearest point to
 // target (P a*) within the limits is the answer. False (u untouched, u may be target)
 // otherwise. bounds: the slabs' (z's own: for z's limits, lo and hi are those).
-template <int N, class Bounds>
-bool facet_fiber(const ZonotopeFacets<N>& z, const Bounds bounds, const float (&a)[4],
+template <int N>
+bool facet_fiber(const ZonotopeFacets<N>& z, const SlabBounds bounds, const float (&a)[4],
                  const float (&target)[N], const float (&lo)[N], const float (&hi)[N],
                  float (&u)[N]) {
   static_assert(N <= 16, "motor bits in std::uint16_t");

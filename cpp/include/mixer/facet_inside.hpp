@@ -13,6 +13,7 @@
 #include "mixer/fp_strict.hpp"
 #include "mixer/vectors.hpp"
 #include "mixer/zonotope.hpp"
+#include "mixer/zonotope_bounds.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -71,9 +72,9 @@ MIXER_INLINE unsigned equal_motors(const float (&lo)[N], const float (&hi)[N]) {
 // 1's first test, the common saturated case, with no ratio taken); else miss = the slab it
 // failed at (portable loop only: SSE2 reads the class whole). A slab that does not bound is
 // tested as well: a false only sends the level to the ratios (attitude_scale).
-template <unsigned kV, bool kYaw, bool kThrust, int N, class Bounds>
-MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const Bounds& bounds, const FacetRay& r,
-                              int from, int to, int& miss) {
+template <unsigned kV, bool kYaw, bool kThrust, int N>
+MIXER_INLINE bool facet_holds(const ZonotopeFacets<N>& z, const SlabBounds& bounds,
+                              const FacetRay& r, int from, int to, int& miss) {
   const float* widen_lo = r.yaw < 0.0f ? z.yaw_neg : z.yaw_pos;  // as facet_interval
   const float* widen_hi = r.yaw < 0.0f ? z.yaw_pos : z.yaw_neg;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
@@ -112,8 +113,8 @@ inline constexpr bool kMissTold = true, kSureThrust = false;
 #endif
 
 // The least ratio of level 1's ray r (f = 0, v = d_att) over the slabs from `from` on.
-template <int N, class Bounds>
-MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const Bounds& bounds,
+template <int N>
+MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const SlabBounds& bounds,
                                   const FacetRay& r, int from) {
   const int* b = z.begin;  // the classes: with e_yaw, E alone, with e_thrust, with both
   const auto at = [from](int start) { return kMissTold && from > start ? from : start; };
@@ -132,8 +133,8 @@ MIXER_INLINE float attitude_ratio(const ZonotopeFacets<N>& z, const Bounds& boun
 // for n.v > 0, and so for < 0) has h fl(1/n.v) >= 1 - 2^-24 as rounded, so a least ratio
 // below that is every slab's; at or above it (one rounding to within an ulp of 1) all are
 // read, as the ratios alone would: bit for bit the same s_att.
-template <int N, class Bounds>
-MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const Bounds& bounds,
+template <int N>
+MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const SlabBounds& bounds,
                                   const FacetRay& r) {
   const int* b = z.begin;
   int k = b[0];  // the first slab not seen to hold
@@ -152,8 +153,8 @@ MIXER_INLINE float attitude_scale(const ZonotopeFacets<N>& z, const Bounds& boun
 // touching: x within kTouching of one bound of a slab (facet_fiber.hpp's touched_slabs, the
 // same test): false, x is inside Z and the tie-break has no face to read. kSure: with
 // kSureInside to spare at both bounds (the padding's zero normals not tested), no touching.
-template <unsigned kX, bool kSure, int N, class Bounds>
-MIXER_INLINE_ON_SIMD bool in_zonotope(const ZonotopeFacets<N>& z, const Bounds bounds,
+template <unsigned kX, bool kSure, int N>
+MIXER_INLINE_ON_SIMD bool in_zonotope(const ZonotopeFacets<N>& z, const SlabBounds bounds,
                                       const float (&x)[4], bool& touching) {
   int one = 0;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)

@@ -30,7 +30,7 @@ MIXER_INLINE_SIMD FacetAnswer facet_output(const PrioritizedTables<N, M>& p,
                                            float (&u)[N]) {
   const ZonotopeFacets<N>& z = p.facets;
   const bool square = p.null_space.k == 0;
-  const FacetCycle<N, SlabBounds> c{z, bounds, t0_lo, t0_hi, square, lo, hi};
+  const FacetCycle<N> c{z, bounds, t0_lo, t0_hi, square, lo, hi};
   float a[4];
   const FacetAnswer answer = facet_levels(c, config, demand, a, u);
   if (answer == FacetAnswer::Lp || answer == FacetAnswer::Inside || square) {

@@ -10,7 +10,7 @@
 
 #include "mixer/fp_strict.hpp"
 #include "mixer/vectors.hpp"
-#include "mixer/zonotope.hpp"
+#include "mixer/zonotope_bounds.hpp"
 
 MIXER_FP_STRICT_BEGIN
 namespace mixer {
@@ -90,8 +90,8 @@ MIXER_INLINE float dot1(const float (&n)[4], const float (&w)[4], float sum = 0.
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)
 // Slabs [k, k + 4): their normals n and bounds [l, h] widened by the free segments (-n_yaw y
 // over the yaw one, -n_t t over [0, t_hi]): what facet_interval and facet_holds both read.
-template <bool kYaw, bool kThrust, int N, class Bounds>
-MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const Bounds& bounds,
+template <bool kYaw, bool kThrust, int N>
+MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const SlabBounds& bounds,
                                  const float* widen_lo, const float* widen_hi, __m128 yaw,
                                  __m128 th, int k, __m128 (&n)[4], __m128& l, __m128& h) {
   for (int j = 0; j < 4; ++j) n[j] = _mm_load_ps(&z.n[j][k]);
@@ -110,10 +110,10 @@ MIXER_INLINE void widened_slabs4(const ZonotopeFacets<N>& z, const Bounds& bound
 // yaw and thrust widening, then the same for the lower end (kUp, n.v > 0: upper, widen_hi,
 // thrust_neg, lower, widen_lo, thrust_pos, as the lane's max(x, y) of the SSE2 loop: l <= h;
 // the other way round for n.v < 0). The SSE2 loop's operations in its order: equal bit for bit.
-template <unsigned kF, bool kYaw, bool kThrust, bool kLow, bool kUp, class Bounds>
-MIXER_INLINE void slab_ratio(const Bounds& bounds, const float* const (&b)[4], const FacetRay& r,
-                             int k, const float (&n)[4], float inv, float& lam_lo,
-                             float& lam_hi) {
+template <unsigned kF, bool kYaw, bool kThrust, bool kLow, bool kUp>
+MIXER_INLINE void slab_ratio(const SlabBounds& bounds, const float* const (&b)[4],
+                             const FacetRay& r, int k, const float (&n)[4], float inv,
+                             float& lam_lo, float& lam_hi) {
   float h = kUp ? bounds.high(k) : bounds.low(k);
   if constexpr (kYaw) h = h - r.yaw * b[0][k];
   if constexpr (kThrust) h = h - r.t_hi * b[1][k];
@@ -137,8 +137,8 @@ MIXER_INLINE void slab_ratio(const Bounds& bounds, const float* const (&b)[4], c
 // nonzero (kF = 0: f = 0); kYaw, kThrust: the segments that widen this class (a class
 // orthogonal to e_yaw has n_yaw = 0 exactly: nothing to widen); kLow: lambda_lo wanted
 // (else untouched: a scale's level reads only how far it may rise).
-template <unsigned kF, unsigned kV, bool kYaw, bool kThrust, bool kLow, int N, class Bounds>
-MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const Bounds& bounds,
+template <unsigned kF, unsigned kV, bool kYaw, bool kThrust, bool kLow, int N>
+MIXER_INLINE void facet_interval(const ZonotopeFacets<N>& z, const SlabBounds& bounds,
                                  const FacetRay& r, int from, int to, LambdaRange& range) {
   const float eps = kParallelRay * r.v_norm;
 #if defined(__SSE2__) && !defined(MIXER_PORTABLE_ONLY)

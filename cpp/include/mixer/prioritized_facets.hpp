@@ -19,10 +19,10 @@ namespace mixer {
 // What the levels read: the slabs for this cycle's limits (SlabBounds, zonotope_bounds.hpp:
 // read in place from the cache, or from facet_output_changed's frame) and the limits for the
 // rest-at-best exit.
-template <int N, class Bounds>
+template <int N>
 struct FacetCycle {
   const ZonotopeFacets<N>& z;
-  Bounds bounds;
+  SlabBounds bounds;
   float t0_lo, t0_hi;  // zonotope_t0's interval for these bounds
   bool square;         // E square (N = 4): no null space
   const float (&lo)[N];
@@ -34,8 +34,8 @@ enum class FacetAnswer { Lp, Inside, TieBreak, TieBreakInterior };
 // The levels: a*, and u = P a* (Inside: within the limits, the answer; TieBreak: not;
 // TieBreakInterior: not, and a* = d inside Z touching no slab, so facet_fiber has no face).
 // Lp: no zero-torque output below T_hi's raise (the LP decides the flag). demand: dim M.
-template <int N, int M, class Bounds>
-MIXER_INLINE FacetAnswer facet_levels(const FacetCycle<N, Bounds>& c, const MixerConfig& config,
+template <int N, int M>
+MIXER_INLINE FacetAnswer facet_levels(const FacetCycle<N>& c, const MixerConfig& config,
                          const float (&demand)[M], float (&a)[4], float (&u)[N]) {
   const ZonotopeFacets<N>& z = c.z;
   const float dr = demand[z.column[0]], dp = demand[z.column[1]];

@@ -87,8 +87,8 @@ constexpr bool own_bounds(const ZonotopeFacets<N>& z, const SlabBounds& bounds) 
 
 // T_0's interval for the bounds: the t with (0, 0, 0, t) in Z, by the slabs
 // of E alone; t_lo > t_hi when no output zeroes roll, pitch and yaw.
-template <int N, class Bounds>
-MIXER_NOINLINE constexpr void zonotope_t0(const ZonotopeFacets<N>& z, const Bounds& bounds,
+template <int N>
+MIXER_NOINLINE constexpr void zonotope_t0(const ZonotopeFacets<N>& z, const SlabBounds& bounds,
                                           float& t_lo, float& t_hi) {
   t_lo = -3.0e38f, t_hi = 3.0e38f;
   for (int k = z.begin[1]; k < z.begin[2]; ++k) {
